@@ -1,0 +1,1 @@
+# drivers/can — module targets (filled by its owner).

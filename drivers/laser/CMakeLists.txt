@@ -1,0 +1,1 @@
+# drivers/laser — module targets (filled by its owner).

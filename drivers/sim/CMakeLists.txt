@@ -1,0 +1,1 @@
+# drivers/sim — module targets (filled by its owner).

@@ -1,0 +1,10 @@
+# The navigation stack as a pure library: no I/O, no threads, no clocks of its own.
+add_subdirectory(core)
+add_subdirectory(kinematics)
+add_subdirectory(perception)
+add_subdirectory(mapping)
+add_subdirectory(slam)
+add_subdirectory(planning)
+add_subdirectory(avoidance)
+add_subdirectory(control)
+add_subdirectory(mission)

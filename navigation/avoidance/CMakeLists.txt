@@ -1,0 +1,1 @@
+# navigation/avoidance — module targets (filled by its owner).

@@ -1,0 +1,1 @@
+# navigation/control — module targets (filled by its owner).

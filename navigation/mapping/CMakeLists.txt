@@ -1,0 +1,1 @@
+# navigation/mapping — module targets (filled by its owner).

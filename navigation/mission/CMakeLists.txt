@@ -1,0 +1,1 @@
+# navigation/mission — module targets (filled by its owner).

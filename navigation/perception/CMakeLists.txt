@@ -1,0 +1,1 @@
+# navigation/perception — module targets (filled by its owner).

@@ -1,0 +1,1 @@
+# navigation/planning — module targets (filled by its owner).

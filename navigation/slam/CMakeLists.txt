@@ -1,0 +1,1 @@
+# navigation/slam — module targets (filled by its owner).

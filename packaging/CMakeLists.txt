@@ -1,0 +1,1 @@
+# Debian package and systemd unit.

@@ -1,0 +1,8 @@
+# The `bisnav` command-line tool: one executable, one source file per sub-command.
+add_executable(bisnav
+  main.cpp
+  args.cpp
+  cmd_kinematics.cpp
+)
+target_link_libraries(bisnav PRIVATE bisnav_kinematics bisnav_config nlohmann_json::nlohmann_json bisnav_warnings)
+install(TARGETS bisnav RUNTIME DESTINATION bin)

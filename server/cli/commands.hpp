@@ -1,0 +1,8 @@
+#pragma once
+// Sub-commands of the `bisnav` CLI. Each takes argv with argv[0] = the command word and returns the
+// process exit code: 0 success, 1 runtime failure, 2 usage error (one-line reason on stderr).
+namespace bisnav::cli {
+
+int cmdKinematics(int argc, char** argv);
+
+}  // namespace bisnav::cli

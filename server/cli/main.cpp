@@ -1,0 +1,46 @@
+// bisnav — command-line entry point: bisnav <command> [args...]
+#include <cstdio>
+#include <cstring>
+#include <string_view>
+
+#include "server/cli/commands.hpp"
+
+namespace {
+
+struct Command {
+  std::string_view name;
+  int (*run)(int, char**);
+  std::string_view help;
+};
+
+constexpr Command kCommands[] = {
+    {"kinematics", bisnav::cli::cmdKinematics, "kinematics flat ...   flat-output geometry of a vehicle"},
+};
+
+void usage(std::FILE* out) {
+  std::fprintf(out, "usage: bisnav [--version] <command> [args...]\n\ncommands:\n");
+  for (const auto& c : kCommands) std::fprintf(out, "  %.*s\n", static_cast<int>(c.help.size()), c.help.data());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  const std::string_view first = argv[1];
+  if (first == "--version" || first == "version") {
+    std::printf("bisnav %s\n", BISNAV_VERSION);
+    return 0;
+  }
+  if (first == "--help" || first == "-h" || first == "help") {
+    usage(stdout);
+    return 0;
+  }
+  for (const auto& c : kCommands) {
+    if (c.name == first) return c.run(argc - 1, argv + 1);
+  }
+  std::fprintf(stderr, "bisnav: unknown command '%s' (try bisnav --help)\n", argv[1]);
+  return 2;
+}

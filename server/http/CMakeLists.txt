@@ -1,0 +1,1 @@
+# server/http — module targets (filled by its owner).

@@ -1,0 +1,1 @@
+# server/ws — module targets (filled by its owner).

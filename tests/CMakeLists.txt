@@ -1,0 +1,29 @@
+# Test pyramid: unit/ (mirrors the source tree, label "unit"), integration/ (scenarios in sim and
+# servers on loopback, label "integration"), e2e/ (browser, label "e2e"), bench/ (Google Benchmark).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# bisnav_add_test(<name> SOURCES <files...> LIBS <targets...> [LABEL unit|integration] [TIMEOUT s])
+# Tests run with the repository root as working directory, so ../shared/data resolves beside it.
+function(bisnav_add_test name)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main bisnav_warnings)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(integration)
+if(BISNAV_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,10 @@
+# Google Benchmark executables (build/bin/bench_*). Run by hand or by tests/bench/run.sh; the
+# "bench" ctest label runs each once with a tiny time budget so that they cannot rot.
+find_package(benchmark REQUIRED)
+function(bisnav_add_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark bisnav_warnings)
+  add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0.01 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name}_smoke PROPERTIES LABELS bench TIMEOUT 300)
+endfunction()
