@@ -35,7 +35,17 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS system filesystem serialization)
 find_package(ompl REQUIRED)
 find_package(octomap REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# OpenCV from Debian's per-module -dev packages (libopencv-dev would pull ~150 packages): imported
+# targets opencv_core, opencv_imgproc, opencv_imgcodecs, and OpenCV_LIBS listing them.
+find_path(BISNAV_OPENCV_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+set(OpenCV_LIBS "")
+foreach(cv_module core imgproc imgcodecs)
+  find_library(BISNAV_OPENCV_${cv_module} opencv_${cv_module} REQUIRED)
+  add_library(opencv_${cv_module} UNKNOWN IMPORTED)
+  set_target_properties(opencv_${cv_module} PROPERTIES IMPORTED_LOCATION ${BISNAV_OPENCV_${cv_module}}
+    INTERFACE_INCLUDE_DIRECTORIES ${BISNAV_OPENCV_INCLUDE})
+  list(APPEND OpenCV_LIBS opencv_${cv_module})
+endforeach()
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
