@@ -1,1 +1,3 @@
-# navigation/avoidance — module targets (filled by its owner).
+# navigation/avoidance — Bayesian obstacle avoidance (paper §3, tech-notes §3).
+add_library(bisnav_avoidance STATIC sector_sub_model.cpp bayesian_avoidance.cpp)
+target_link_libraries(bisnav_avoidance PUBLIC bisnav_core PRIVATE bisnav_warnings)
