@@ -1,0 +1,61 @@
+#pragma once
+// Private to bisnav_planning: the local planner (steering method + footprint check) shared by the
+// searches, smoothing and the baseline. No OMPL types.
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "navigation/planning/planner.hpp"
+#include "navigation/planning/steering.hpp"
+
+namespace bisnav::planning_internal {
+
+struct LocalSegment {
+  FlatLocalPath path;
+  std::vector<FlatPoint> pts;  // s from 0 at the segment start
+  double length = 0.0;
+  double min_clearance = 0.0;
+};
+
+class LocalPlanner {
+ public:
+  LocalPlanner(const VehicleModel& model, const FootprintChecker& checker, const PlannerOptions& o);
+
+  Pose2 poseOf(const FlatConfig& q) const { return model_.fromFlat(q).pose(); }
+  double clearance(const FlatConfig& q) const { return checker_.clearance(poseOf(q)); }
+  bool valid(const FlatConfig& q) const { return clearance(q) >= margin_; }
+
+  // Steering-method local path from a to b: admissible and collision-free (checked every step_m).
+  bool connect(const FlatConfig& a, const FlatConfig& b, LocalSegment* out = nullptr) const;
+  // Holonomic straight local path in (x, y, tau) with kappa = 0 (step 1 of the two-step scheme).
+  bool straight(const FlatConfig& a, const FlatConfig& b) const;
+
+  double kappaMax() const { return kappa_max_; }
+  double dkappaMax() const { return dkappa_max_; }
+  double step() const { return step_; }
+  double radius() const { return radius_; }
+  bool allowReverse() const { return allow_reverse_; }
+  const VehicleModel& model() const { return model_; }
+
+ private:
+  const VehicleModel& model_;
+  const FootprintChecker& checker_;
+  double kappa_max_, dkappa_max_, step_, radius_, margin_;
+  bool allow_reverse_;
+};
+
+// Shared by the searches: stop condition (budget / cancel) and the per-plan RNG.
+struct SearchContext {
+  const LocalPlanner* lp = nullptr;
+  std::function<bool()> stop;
+  std::mt19937_64* rng = nullptr;
+  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // sampling bounds of H
+};
+
+// Step 1: holonomic path (polyline in x, y, tau; kappa = 0) with OMPL RRTConnect. Empty on failure.
+std::vector<FlatConfig> holonomicPath(const SearchContext& ctx, const FlatConfig& start, const FlatConfig& goal);
+// Flat-space bidirectional search (OMPL RRTConnect) whose local planner is the steering method.
+// Returns the chain of nodes; every consecutive pair connects with LocalPlanner::connect.
+std::vector<FlatConfig> flatSearch(const SearchContext& ctx, const FlatConfig& start, const FlatConfig& goal);
+
+}  // namespace bisnav::planning_internal

@@ -1,0 +1,66 @@
+// Local planner shared by the searches: steering method + footprint check (tech-notes §6.1).
+#include "navigation/planning/internal/local_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bisnav::planning_internal {
+
+LocalPlanner::LocalPlanner(const VehicleModel& model, const FootprintChecker& checker, const PlannerOptions& o)
+    : model_(model), checker_(checker) {
+  kappa_max_ = o.kappa_margin * model.kappaMax();
+  const double phi_rate = o.phi_rate_max > 0 ? o.phi_rate_max : model.params().limits.phi_rate_max;
+  // Bound on d kappa / d s from phi_dot_max at a crawling speed of 0.2 m/s (issue 5, deliverable 1);
+  // the speed profile then slows down wherever kappa changes quickly.
+  dkappa_max_ = model.flat(0.0).dkappa * phi_rate / 0.2;
+  step_ = std::clamp(o.check_step_m, 0.005, 0.05);
+  margin_ = o.safety_margin_m;
+  allow_reverse_ = o.allow_reverse;
+  // Largest distance from H to the footprint (bounds how far a body point moves per rotation).
+  const Vec2 h = model.flatPointBody(0.0);
+  radius_ = 0.0;
+  for (const Vec2& c : model.params().footprint) radius_ = std::max(radius_, (c - h).norm());
+  if (radius_ <= 0.0) radius_ = 2.0;
+}
+
+bool LocalPlanner::connect(const FlatConfig& a, const FlatConfig& b, LocalSegment* out) const {
+  FlatLocalPath lp(a, b);
+  if (lp.degenerate()) return false;
+  if (!allow_reverse_ && lp.direction() < 0) return false;
+  double reg = 0.0;
+  std::vector<FlatPoint> pts = lp.sample(step_, radius_, &reg);
+  if (!lp.admissible(pts, reg, kappa_max_ * 1.0000001, dkappa_max_)) return false;
+  double min_c = 1e300;
+  // Check the middle first: collisions are more likely away from the (valid) end nodes.
+  const std::size_t n = pts.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = (k * 7919) % n;  // a fixed permutation when gcd(n, 7919) = 1
+    const double c = clearance(pts[i].config());
+    if (c < margin_) return false;
+    min_c = std::min(min_c, c);
+  }
+  if (n % 7919 == 0) {  // permutation degenerate: full sweep
+    for (const FlatPoint& f : pts)
+      if (clearance(f.config()) < margin_) return false;
+  }
+  if (out) {
+    out->path = lp;
+    out->length = pts.back().s;
+    out->min_clearance = min_c;
+    out->pts = std::move(pts);
+  }
+  return true;
+}
+
+bool LocalPlanner::straight(const FlatConfig& a, const FlatConfig& b) const {
+  const double dx = b.x - a.x, dy = b.y - a.y, dt = angleDiff(b.tau, a.tau);
+  const double motion = std::hypot(dx, dy) + radius_ * std::abs(dt);
+  const int n = std::max(1, static_cast<int>(std::ceil(motion / step_)));
+  for (int i = 1; i <= n; ++i) {
+    const double u = static_cast<double>(i) / n;
+    if (!valid(FlatConfig{a.x + u * dx, a.y + u * dy, a.tau + u * dt, 0.0})) return false;
+  }
+  return true;
+}
+
+}  // namespace bisnav::planning_internal
