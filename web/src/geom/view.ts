@@ -82,5 +82,5 @@ export function dragHeading(from: Point, to: Point, minPx = 12): number | null {
   const dx = to.x - from.x;
   const dy = to.y - from.y;
   if (Math.hypot(dx, dy) < minPx) return null;
-  return Math.atan2(-dy, dx);
+  return Math.atan2(0 - dy, dx); // 0 - dy avoids -0 (atan2(-0, -x) = -pi)
 }
