@@ -1,0 +1,182 @@
+// GPF and EKF-SLAM convergence on synthetic drives (issue 4 tests: "convergence on synthetic drives",
+// "relocalisation"), and the tech-notes §5 verification numbers.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+
+#include "navigation/slam/ekf_slam.hpp"
+#include "navigation/slam/gpf.hpp"
+#include "navigation/slam/odometry_prediction.hpp"
+#include "navigation/slam/slam_metrics.hpp"
+#include "tests/unit/slam/synthetic_drive.hpp"
+
+namespace bisnav {
+namespace {
+
+struct RunStats {
+  double pos_err_max = 0, heading_err_max = 0, map_rms = 0;
+  std::size_t mapped = 0, wrong = 0;
+};
+
+RunStats run(LandmarkSlam& slam, const std::vector<Vec2>& lms, const std::vector<test::SyntheticStep>& steps) {
+  RunStats r;
+  const Pose2 start = steps.front().truth;
+  slam.reset(start);
+  std::map<int, int> truth_of;  // map id -> true id
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const auto& s = steps[k];
+    if (k > 0) slam.predict(s.odom_delta, odometryCovariance(s.odom_delta, OdometryNoise{0.03, 0.015, 0.02, 1e-4, 1e-5}));
+    const SlamUpdateInfo u = slam.update(s.obs);
+    for (std::size_t i = 0; i < s.obs.size(); ++i) {
+      if (u.assigned[i] < 0) continue;
+      auto [it, fresh] = truth_of.emplace(u.assigned[i], s.obs[i].id);
+      if (!fresh && it->second != s.obs[i].id) ++r.wrong;
+    }
+    if (k < 3) continue;  // before the map has 3 confirmed landmarks nothing constrains the pose
+    const Pose2 p = slam.pose();
+    r.pos_err_max = std::max(r.pos_err_max, (p.translation() - s.truth.translation()).norm());
+    r.heading_err_max = std::max(r.heading_err_max, std::abs(angleDiff(p.theta, s.truth.theta)));
+  }
+  const LandmarkMap m = slam.map();
+  std::vector<Vec2> est, tru;
+  for (const auto& l : m.landmarks) {
+    est.push_back(l.p);
+    tru.push_back(lms[static_cast<std::size_t>(truth_of.at(l.id))]);
+  }
+  r.mapped = m.landmarks.size();
+  r.map_rms = alignedRms(est, tru, false);  // map frame = truth frame (reset at the true start)
+  return r;
+}
+
+TEST(Gpf, ConvergesOnSyntheticLoopWithUnknownIds) {
+  const auto lms = test::randomLandmarks(40, 40, 30, 3);
+  const auto steps = test::ellipseDrive(lms, 14, 9, 300, 15.0, 0.02, 0.03, 11);
+  GeometricProjectionFilter gpf;
+  const RunStats r = run(gpf, lms, steps);
+  EXPECT_EQ(r.wrong, 0u);
+  EXPECT_GE(r.mapped, 30u);
+  EXPECT_LT(r.pos_err_max, 0.15);
+  EXPECT_LT(r.heading_err_max, rad(2.0));
+  EXPECT_LT(r.map_rms, 0.08);
+  EXPECT_LT(gpf.maxResidual(), 1e-3);  // the projected constraints are consistent
+}
+
+TEST(Ekf, ConvergesOnSyntheticLoopWithUnknownIds) {
+  const auto lms = test::randomLandmarks(40, 40, 30, 3);
+  const auto steps = test::ellipseDrive(lms, 14, 9, 300, 15.0, 0.02, 0.03, 11);
+  EkfSlam ekf;
+  const RunStats r = run(ekf, lms, steps);
+  EXPECT_EQ(r.wrong, 0u);
+  EXPECT_GE(r.mapped, 30u);
+  EXPECT_LT(r.pos_err_max, 0.15);
+  EXPECT_LT(r.map_rms, 0.08);
+}
+
+// tech-notes §5 verification: 8 landmarks, 12 poses, shuffled observations, sigma 3 cm:
+// every association correct, pose error <= 0.07 m / 0.008 rad in the python reference.
+TEST(Gpf, TechNotesScenarioEightLandmarks) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(-8, 14), uy(-8, 8);
+  std::vector<Vec2> lms;
+  for (int i = 0; i < 8; ++i) lms.emplace_back(ux(rng), uy(rng));
+  std::normal_distribution<double> n(0, 0.03);
+  GeometricProjectionFilter gpf;
+  gpf.reset({});
+  SlamOptions o;
+  std::map<int, int> truth_of;
+  int wrong = 0;
+  double err_max = 0, th_max = 0;
+  Pose2 prev;
+  for (int t = 0; t < 12; ++t) {
+    const Pose2 P{0.8 * t, 1.5 * std::sin(0.15 * t), 0.2 * std::cos(0.15 * t)};
+    const Pose2 P0{0, 0, 0.2};
+    const Pose2 truth = P0.inverse() * P;  // map frame = robot frame at the first pose
+    if (t > 0) {
+      const Pose2 d = prev.inverse() * truth;
+      gpf.predict(d, odometryCovariance(d, OdometryNoise{0.3, 0.1, 0.1, 1e-3, 1e-3}));  // a poor prior
+    }
+    prev = truth;
+    std::vector<LandmarkObservation> obs;
+    for (int q = 0; q < 8; ++q) {
+      const Vec2 z = P.inverse() * lms[static_cast<std::size_t>(q)] + Vec2(n(rng), n(rng));
+      if (z.norm() < 14.0) obs.push_back({z, Eigen::Matrix2d::Identity() * 9e-4, q});
+    }
+    std::shuffle(obs.begin(), obs.end(), rng);
+    const auto u = gpf.update(obs);
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      if (u.assigned[i] < 0) continue;
+      auto [it, fresh] = truth_of.emplace(u.assigned[i], obs[i].id);
+      wrong += (!fresh && it->second != obs[i].id) ? 1 : 0;
+    }
+    err_max = std::max(err_max, (gpf.pose().translation() - truth.translation()).norm());
+    th_max = std::max(th_max, std::abs(angleDiff(gpf.pose().theta, truth.theta)));
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_LT(err_max, 0.10);
+  EXPECT_LT(th_max, 0.015);
+}
+
+TEST(Slam, LocalisationModeFreezesMapAndRelocalises) {
+  const auto lms = test::randomLandmarks(40, 40, 30, 5);
+  const auto steps = test::ellipseDrive(lms, 14, 9, 240, 15.0, 0.02, 0.03, 12);
+  for (auto type : {SlamFilterType::kGpf, SlamFilterType::kEkf}) {
+    auto slam = makeLandmarkSlam(type);
+    run(*slam, lms, steps);
+    const LandmarkMap before = slam->map();
+    ASSERT_GE(before.landmarks.size(), 20u);
+    slam->setMode(SlamMode::kLocalisation);
+    // Kidnap: pose far off, then relocalise from one scan in the middle of the drive.
+    slam->setPose({50, 50, 1.0}, Eigen::Matrix3d::Identity());
+    const auto& s = steps[100];
+    const auto r = slam->relocalise(s.obs);
+    ASSERT_TRUE(r.ok()) << slam->name() << ": " << r.error().toString();
+    EXPECT_LT((r->map_from_vehicle.translation() - s.truth.translation()).norm(), 0.1) << slam->name();
+    EXPECT_LT(std::abs(angleDiff(r->map_from_vehicle.theta, s.truth.theta)), 0.02) << slam->name();
+    EXPECT_GT(r->quality, 0.5);
+    EXPECT_FALSE(r->ambiguous);
+    // Tracking continues in localisation mode; the map does not change.
+    for (std::size_t k = 101; k < 140; ++k) {
+      slam->predict(steps[k].odom_delta, odometryCovariance(steps[k].odom_delta, OdometryNoise{}));
+      const auto u = slam->update(steps[k].obs);
+      EXPECT_EQ(u.added, 0);
+    }
+    EXPECT_LT((slam->pose().translation() - steps[139].truth.translation()).norm(), 0.1) << slam->name();
+    const LandmarkMap after = slam->map();
+    ASSERT_EQ(after.landmarks.size(), before.landmarks.size());
+    for (std::size_t i = 0; i < after.landmarks.size(); ++i)
+      EXPECT_EQ(after.landmarks[i].p, before.landmarks[i].p) << slam->name();
+  }
+}
+
+TEST(Slam, RelocalisationRefusesTooFewLandmarks) {
+  GeometricProjectionFilter gpf;
+  LandmarkMap m;
+  for (int i = 0; i < 10; ++i) m.landmarks.push_back({i, Vec2(i * 1.7, (i * i) % 7 * 1.3), Eigen::Matrix2d::Identity() * 1e-4, 5});
+  gpf.loadMap(m);
+  std::vector<LandmarkObservation> obs{{Vec2(1, 1), Eigen::Matrix2d::Identity() * 4e-4, -1},
+                                       {Vec2(3, 1), Eigen::Matrix2d::Identity() * 4e-4, -1}};
+  const auto r = gpf.relocalise(obs);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kNotFound);
+}
+
+TEST(Gpf, SpuriousLandmarksArePruned) {
+  const auto lms = test::randomLandmarks(30, 40, 30, 8);
+  auto steps = test::ellipseDrive(lms, 14, 9, 200, 15.0, 0.02, 0.03, 13);
+  // A ghost seen once in the middle of the drive (e.g. a bright jacket).
+  steps[50].obs.push_back({Vec2(4.0, 0.3), Eigen::Matrix2d::Identity() * 4e-4, 999});
+  GeometricProjectionFilter gpf;
+  gpf.reset(steps.front().truth);
+  int pruned = 0;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    if (k > 0) gpf.predict(steps[k].odom_delta, odometryCovariance(steps[k].odom_delta, OdometryNoise{}));
+    pruned += gpf.update(steps[k].obs).pruned;
+  }
+  EXPECT_GE(pruned, 1);
+  const Vec2 ghost = steps[50].truth * Vec2(4.0, 0.3);
+  for (const auto& l : gpf.map().landmarks) EXPECT_GT((l.p - ghost).norm(), 0.3);
+}
+
+}  // namespace
+}  // namespace bisnav
