@@ -1,0 +1,72 @@
+#include "navigation/control/flat_control_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace bisnav {
+
+FlatLawGains FlatLawGains::fromPoles(double p1, double p2, double p3) {
+  return {p1 * p2 * p3, p1 * p2 + p1 * p3 + p2 * p3, p1 + p2 + p3};
+}
+
+FlatControlLaw::FlatControlLaw(std::shared_ptr<const VehicleModel> model, const FlatLawOptions& options)
+    : model_(std::move(model)), opt_(options) {}
+
+void FlatControlLaw::reset(const VehicleState& m) {
+  reset(m, model_->flatSpeedFromFront(m.v, m.phi, 0.0), 0.0);
+}
+
+void FlatControlLaw::reset(const VehicleState& m, double v_flat, double accel) {
+  v_ = v_flat;
+  a_ = accel;
+  phi_cmd_ = m.phi;
+}
+
+FlatLawOutput FlatControlLaw::update(const VehicleState& m, const FlatReference& ref, double dt) {
+  FlatLawOutput out;
+  const FlatGeometry g = model_->flat(m.phi);
+  const double psi = m.theta + g.gamma;
+  const Vec2 T(std::cos(psi), std::sin(psi));
+  const Vec2 N(-T.y(), T.x());
+  out.h = model_->flatPoint(m);
+  out.kappa = g.kappa;
+  const double v = v_, a = a_, k = g.kappa;
+  const Vec2 dy = v * T;
+  const Vec2 ddy = a * T + v * v * k * N;
+  const auto& kk = opt_.gains;
+  out.error = out.h - ref.y;
+  out.w = ref.dddy - kk.k2 * (ddy - ref.ddy) - kk.k1 * (dy - ref.dy) - kk.k0 * out.error;
+  if (std::fabs(v) < opt_.v_min) {
+    out.cusp = true;
+    out.j = out.w.dot(T);
+    out.sigma = 0.0;
+  } else {
+    out.j = out.w.dot(T) + v * v * v * k * k;
+    const double num = out.w.dot(N) - 3.0 * a * v * k;
+    const double vr = opt_.v_regular;
+    // Exact inverse above v_regular; below it sigma fades as v^2 (continuous at v_regular), so the
+    // steering does not slam to its stop when the speed passes through zero at a cusp.
+    out.sigma = std::fabs(v) >= vr ? num / (v * v) : num * v * v / (vr * vr * vr * vr);
+  }
+  out.phi_dot = out.sigma / g.dkappa;
+  out.command.v = model_->frontSpeedFromFlat(v, m.phi, out.phi_dot);
+  // Advance the compensator and the steering target.
+  const double phi_max = model_->params().limits.phi_max;
+  phi_cmd_ = std::clamp(phi_cmd_ + out.phi_dot * dt, m.phi - opt_.max_phi_lead, m.phi + opt_.max_phi_lead);
+  phi_cmd_ = std::clamp(phi_cmd_, -phi_max, phi_max);
+  out.command.phi = phi_cmd_;
+  v_ += a * dt;
+  a_ += out.j * dt;
+  return out;
+}
+
+void FlatControlLaw::notifyApplied(const Command& applied, const Command& proposed) {
+  if (std::fabs(applied.v - proposed.v) > 0.02) {
+    v_ = model_->flatSpeedFromFront(applied.v, applied.phi, 0.0);
+    a_ = 0.0;  // restart the acceleration from rest at the applied speed
+  }
+  if (std::fabs(applied.phi - proposed.phi) > 0.01) phi_cmd_ = applied.phi;
+}
+
+}  // namespace bisnav

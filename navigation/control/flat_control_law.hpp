@@ -1,0 +1,88 @@
+#pragma once
+// Flatness-based tracking law: endogenous dynamic feedback on the third derivative of the flat
+// output H (paper §2.6; tech-notes §2.6, verified in verify/track_sym.py and track_gen.py).
+//
+//   y''' = y*''' - k2 (y'' - y*'') - k1 (y' - y*') - k0 (y - y*)     (per axis; error poles -p1, -p2, -p3)
+//   y' = v T,  y'' = a T + v^2 kappa N   (T = (cos psi, sin psi), psi = theta + gamma(phi), N = T rotated +90°)
+//   j = w.T + v^3 kappa^2,   sigma = (w.N - 3 a v kappa) / v^2      (j = dv/dt^2, sigma = dkappa/dt)
+//   phi_dot_cmd = sigma / kappa'(phi);  v_F,cmd = frontSpeedFromFlat(v, phi, phi_dot_cmd)
+//   compensator: v <- v + a dt, a <- a + j dt;  phi_cmd <- phi_cmd + phi_dot_cmd dt
+//
+// v (the compensator speed of H) is signed, and T is the FORWARD body direction, so reverse needs
+// no special case. At cusps (|v| < v_min) sigma is singular: phi is frozen (sigma = 0) and only the
+// longitudinal part j = w.T is kept, so the car stops and changes direction with the reference; between
+// v_min and v_regular the steering authority fades continuously (sigma = num v^2 / v_regular^4) so that
+// the 1/v^2 gain does not saturate the steering just before and after the cusp.
+//
+// The measured state is the localisation estimate (R pose, phi measured). The law is re-initialised
+// (reset) whenever it takes over: v from the measured front speed converted to v_H, a = 0, phi_cmd =
+// measured phi. Frames: map. Units: SI. Not thread-safe (one instance per control loop); no allocation.
+#include <memory>
+
+#include "navigation/core/command.hpp"
+#include "navigation/core/trajectory.hpp"
+#include "navigation/core/vehicle_state.hpp"
+#include "navigation/kinematics/vehicle_model.hpp"
+
+namespace bisnav {
+
+struct FlatLawGains {
+  double k0 = 1.0, k1 = 3.0, k2 = 3.0;
+  // From three error poles -p1, -p2, -p3 (p > 0, 1/s): k2 = sum, k1 = pairwise sum, k0 = product.
+  static FlatLawGains fromPoles(double p1, double p2, double p3);
+};
+
+struct FlatLawOptions {
+  FlatLawGains gains;        // default: triple pole at -1 1/s
+  double v_min = 0.05;       // m/s, |v_H| below which sigma = 0 (cusp handling)
+  double v_regular = 0.25;   // m/s, below it sigma = num v^2 / v_regular^4 instead of num / v^2
+  double max_phi_lead = 0.15;// rad, |phi_cmd - phi_measured| bound (servo lag anti-windup)
+};
+
+// The flat reference at one instant (derivatives of H* w.r.t. time).
+struct FlatReference {
+  Vec2 y = Vec2::Zero(), dy = Vec2::Zero(), ddy = Vec2::Zero(), dddy = Vec2::Zero();
+  static FlatReference fromSample(const TrajectorySample& s) { return {s.y, s.dy, s.ddy, s.dddy}; }
+};
+
+struct FlatLawOutput {
+  Command command;            // (v_F, phi target)
+  double phi_dot = 0.0;       // rad/s, phi'_cmd
+  double j = 0.0;             // m/s^3
+  double sigma = 0.0;         // 1/(m s), d kappa / dt
+  Vec2 w = Vec2::Zero();      // m/s^3, the linearised input
+  Vec2 h = Vec2::Zero();      // m, flat output of the measured state
+  double kappa = 0.0;         // 1/m, at the measured phi
+  Vec2 error = Vec2::Zero();  // m, y - y*
+  bool cusp = false;          // |v| < v_min: steering frozen
+};
+
+class FlatControlLaw {
+ public:
+  FlatControlLaw(std::shared_ptr<const VehicleModel> model, const FlatLawOptions& options = {});
+
+  // Re-initialise the compensator from the measured state (v = measured v_F converted to v_H, a = 0).
+  void reset(const VehicleState& measured);
+  // Same, with an explicit compensator (tests, hand-over from another controller).
+  void reset(const VehicleState& measured, double v_flat, double accel);
+
+  // Evaluate the law at the measured state and advance the compensator by dt (s).
+  FlatLawOutput update(const VehicleState& measured, const FlatReference& ref, double dt);
+
+  // When the applied command differs from the law's (avoidance slowed the car, the limiter clamped),
+  // re-synchronise the compensator speed with what was applied so that no error integrates up.
+  void notifyApplied(const Command& applied, const Command& proposed);
+
+  double compensatorSpeed() const { return v_; }
+  double compensatorAccel() const { return a_; }
+  const FlatLawOptions& options() const { return opt_; }
+
+ private:
+  std::shared_ptr<const VehicleModel> model_;
+  FlatLawOptions opt_;
+  double v_ = 0.0;        // m/s, v_H
+  double a_ = 0.0;        // m/s^2
+  double phi_cmd_ = 0.0;  // rad
+};
+
+}  // namespace bisnav
