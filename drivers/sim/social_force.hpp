@@ -1,0 +1,63 @@
+#pragma once
+// Simulated pedestrians with the social force model (Helbing & Molnár 1995; Helbing, Farkas &
+// Vicsek 2000): m dv/dt = m (v0 e - v) / tau + sum_j A exp((r_ij - d_ij) / B) n_ij
+//                        + sum_walls A_w exp((r_i - d_iW) / B_w) n_iW + car term.
+// Agents walk between goals drawn uniformly in a region (free points only) and pick a new goal
+// on arrival. The car repels like a wall (its footprint polygon) unless the agent is aggressive.
+// Aggressive agents ("crossers") ignore the car and pick goals that cross in front of it: a point
+// beyond the car's path, some metres ahead of the car, on the far side.
+// Hard constraint: a step whose straight move would cross or enter a static obstacle is refused
+// (the agent stops and re-targets), so no agent ever passes through a wall.
+// Deterministic: one std::mt19937_64 seeded at construction. Single-threaded.
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "drivers/sim/pedestrians.hpp"
+
+namespace bisnav::sim {
+
+struct SocialForceConfig {
+  int count = 20;
+  Vec2 region_min = Vec2::Zero(), region_max = Vec2(10.0, 10.0);  // m, where goals (and starts) are drawn
+  double speed = 1.3;             // m/s, mean desired speed
+  double speed_sigma = 0.2;       // m/s
+  double tau = 0.5;               // s, relaxation time
+  double radius = 0.25;           // m
+  double a_ped = 2.1, b_ped = 0.3;     // m/s^2, m: agent-agent repulsion
+  double a_wall = 10.0, b_wall = 0.2;  // m/s^2, m: agent-obstacle repulsion
+  double a_car = 6.0, b_car = 0.4;     // m/s^2, m: agent-car repulsion
+  double aggressive_fraction = 0.0;    // [0, 1]: share of agents that cross in front of the car
+  double cross_ahead = 5.0;            // m, how far ahead of the car crossers aim
+  double interaction_range = 3.0;      // m, forces ignored beyond
+  int id_base = 10000;
+};
+
+class SocialForceCrowd final : public PedestrianSource {
+ public:
+  // Start points and goals are sampled in the region's free space (>= radius + 0.2 m from obstacles).
+  SocialForceCrowd(const SocialForceConfig& cfg, const World& world, std::uint64_t seed);
+
+  void step(double t, double dt, const World& world, const CarView& car, const std::vector<Pedestrian>& others) override;
+  void appendActive(std::vector<Pedestrian>* out) const override;
+
+  std::size_t size() const { return agents_.size(); }
+  std::size_t refusedMoves() const { return refused_; }  // moves stopped by the wall constraint
+
+ private:
+  struct Agent {
+    Pedestrian p;
+    Vec2 goal = Vec2::Zero();
+    double v0 = 1.3;
+    bool aggressive = false;
+  };
+  Vec2 freePoint(const World& world);
+  void newGoal(Agent& a, const World& world, const CarView* car);
+
+  SocialForceConfig cfg_;
+  std::mt19937_64 rng_;
+  std::vector<Agent> agents_;
+  std::size_t refused_ = 0;
+};
+
+}  // namespace bisnav::sim
