@@ -1,0 +1,91 @@
+// Moving-obstacle tracks (alpha-beta, constant velocity) and the time-to-collision shortening of sectors.
+#include "navigation/perception/tracks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace bisnav {
+namespace {
+
+// A scan of a disc of radius 0.25 m (a pedestrian) at p (laser frame), nothing else.
+LaserScan scanWithDisc(const Vec2& p, double stamp) {
+  LaserScan s;
+  s.stamp = stamp;
+  s.angle_min = -M_PI / 2;
+  s.angle_increment = M_PI / 360;
+  s.ranges.assign(361, std::nanf(""));
+  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
+    const double a = s.angle(i);
+    const Vec2 u(std::cos(a), std::sin(a));
+    const double b = u.dot(p), c = p.squaredNorm() - 0.0625;
+    const double disc = b * b - c;
+    if (disc >= 0 && b > 0) s.ranges[i] = static_cast<float>(b - std::sqrt(disc));
+  }
+  return s;
+}
+
+TEST(Tracks, EstimatesTheVelocityOfAWalker) {
+  MovingObstacleTracker tr;
+  const Vec2 v(0.0, -1.2);  // crossing from the left at 1.2 m/s
+  for (int k = 0; k < 30; ++k) tr.update(scanWithDisc(Vec2(4.0, 3.0) + v * (k * 0.1), k * 0.1), Pose2{});
+  ASSERT_EQ(tr.trackCount(), 1);
+  const auto& t = tr.track(0);
+  EXPECT_TRUE(tr.isMoving(t));
+  EXPECT_NEAR(t.velocity.x(), 0.0, 0.1);
+  EXPECT_NEAR(t.velocity.y(), -1.2, 0.1);
+}
+
+TEST(Tracks, StaticPostIsNotMovingAndWallIsNotTracked) {
+  MovingObstacleTracker tr;
+  for (int k = 0; k < 20; ++k) {
+    auto s = scanWithDisc(Vec2(3.0, 0.5), k * 0.1);
+    for (std::size_t i = 0; i < 120; ++i) s.ranges[i] = static_cast<float>(2.0 / std::cos(s.angle(i) + M_PI / 2 - 0.3));  // wall
+    tr.update(s, Pose2{});
+  }
+  int moving = 0;
+  for (int i = 0; i < tr.trackCount(); ++i) moving += tr.isMoving(tr.track(i)) ? 1 : 0;
+  EXPECT_EQ(moving, 0);
+  EXPECT_LE(tr.trackCount(), 1);
+}
+
+TEST(Tracks, ClosingPedestrianShortensItsSectorAndPredictionCanBeSwitchedOff) {
+  TrackerOptions o;
+  MovingObstacleTracker tr(o);
+  const Vec2 v(-1.0, 0.0);  // walking straight at the car
+  for (int k = 0; k < 20; ++k) tr.update(scanWithDisc(Vec2(6.0, 0.3) + v * (k * 0.1), k * 0.1), Pose2{});
+  const Vec2 now = Vec2(6.0, 0.3) + v * 1.9;
+  SectorOptions so;
+  SectorDistances d;
+  computeSectorDistances(scanWithDisc(now, 2.0), so, d);
+  const int i = SectorDistances::sectorOf(std::atan2(now.y(), now.x()), so);
+  const double before = d.d[static_cast<std::size_t>(i)];
+  const auto sum = tr.shortenSectors(d, so, Pose2{}, Pose2{});
+  EXPECT_EQ(sum.moving_tracks, 1);
+  EXPECT_NEAR(sum.min_ttc_s, now.norm() / 1.0, 0.6);
+  EXPECT_LT(d.d[static_cast<std::size_t>(i)], before - 1.0);  // ~1.5 m shorter (1 m/s x 1.5 s)
+  // Off: unchanged.
+  tr.setPredict(false);
+  SectorDistances d2;
+  computeSectorDistances(scanWithDisc(now, 2.0), so, d2);
+  const auto off = tr.shortenSectors(d2, so, Pose2{}, Pose2{});
+  EXPECT_EQ(off.shortened, 0);
+  EXPECT_EQ(d2.d[static_cast<std::size_t>(i)], before);
+}
+
+TEST(Tracks, CrossingPedestrianAppearsInTheFrontSector) {
+  MovingObstacleTracker tr;
+  const Vec2 v(0.0, -1.3);
+  for (int k = 0; k < 15; ++k) tr.update(scanWithDisc(Vec2(2.5, 3.5) + v * (k * 0.1), k * 0.1), Pose2{});
+  SectorOptions so;
+  SectorDistances d;
+  computeSectorDistances(scanWithDisc(Vec2(2.5, 3.5) + v * 1.4, 1.4), so, d);
+  const double front_before = d.d[3];
+  tr.shortenSectors(d, so, Pose2{}, Pose2{});
+  // In 1.5 s the pedestrian is at (2.5, -0.3): front-right sector (index 3).
+  EXPECT_LT(d.d[3], front_before);
+  EXPECT_LT(d.d[3], 3.0);
+}
+
+}  // namespace
+}  // namespace bisnav
