@@ -41,7 +41,10 @@ Vec2 SocialForceCrowd::freePoint(const World& world) {
 }
 
 void SocialForceCrowd::newGoal(Agent& a, const World& world, const CarView* car) {
-  if (a.aggressive && car != nullptr) {
+  const bool was_crossing = a.crossing;
+  a.crossing = false;
+  if (a.aggressive && car != nullptr && !was_crossing &&
+      (car->state.pose().translation() - a.p.position).norm() < cfg_.cross_trigger) {
     // Cross the car's path: a point ahead of the car, on the side opposite to the agent.
     const Pose2 pose = car->state.pose();
     const Vec2 fwd = pose.heading();
@@ -51,6 +54,7 @@ void SocialForceCrowd::newGoal(Agent& a, const World& world, const CarView* car)
     const Vec2 g = pose.translation() + fwd * cfg_.cross_ahead + left * (side * u(rng_));
     if (!world.insideObstacle(g) && !world.segmentBlocked(a.p.position, g, cfg_.radius)) {
       a.goal = g;
+      a.crossing = true;
       return;
     }
   }

@@ -5,7 +5,8 @@
 // Agents walk between goals drawn uniformly in a region (free points only) and pick a new goal
 // on arrival. The car repels like a wall (its footprint polygon) unless the agent is aggressive.
 // Aggressive agents ("crossers") ignore the car and pick goals that cross in front of it: a point
-// beyond the car's path, some metres ahead of the car, on the far side.
+// beyond the car's path, some metres ahead of the car, on the far side, whenever the car is within
+// cross_trigger metres when they pick a goal; after a crossing the next goal is an ordinary one.
 // Hard constraint: a step whose straight move would cross or enter a static obstacle is refused
 // (the agent stops and re-targets), so no agent ever passes through a wall.
 // Deterministic: one std::mt19937_64 seeded at construction. Single-threaded.
@@ -29,6 +30,7 @@ struct SocialForceConfig {
   double a_car = 6.0, b_car = 0.4;     // m/s^2, m: agent-car repulsion
   double aggressive_fraction = 0.0;    // [0, 1]: share of agents that cross in front of the car
   double cross_ahead = 5.0;            // m, how far ahead of the car crossers aim
+  double cross_trigger = 20.0;         // m, a crosser starts a crossing when the car is this close
   double interaction_range = 3.0;      // m, forces ignored beyond
   int id_base = 10000;
 };
@@ -50,6 +52,7 @@ class SocialForceCrowd final : public PedestrianSource {
     Vec2 goal = Vec2::Zero();
     double v0 = 1.3;
     bool aggressive = false;
+    bool crossing = false;  // current goal is a crossing in front of the car
   };
   Vec2 freePoint(const World& world);
   void newGoal(Agent& a, const World& world, const CarView* car);

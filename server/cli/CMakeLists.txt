@@ -3,6 +3,8 @@ add_executable(bisnav
   main.cpp
   args.cpp
   cmd_kinematics.cpp
+  cmd_sim.cpp
 )
 target_link_libraries(bisnav PRIVATE bisnav_kinematics bisnav_config nlohmann_json::nlohmann_json bisnav_warnings)
 install(TARGETS bisnav RUNTIME DESTINATION bin)
+target_link_libraries(bisnav PRIVATE bisnav_scenario)

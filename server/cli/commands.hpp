@@ -4,5 +4,6 @@
 namespace bisnav::cli {
 
 int cmdKinematics(int argc, char** argv);
+int cmdSim(int argc, char** argv);
 
 }  // namespace bisnav::cli

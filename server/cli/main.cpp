@@ -15,6 +15,7 @@ struct Command {
 
 constexpr Command kCommands[] = {
     {"kinematics", bisnav::cli::cmdKinematics, "kinematics flat ...   flat-output geometry of a vehicle"},
+    {"sim", bisnav::cli::cmdSim, "sim run|batch <scenario.yaml> ...   headless simulator scenario runs"},
 };
 
 void usage(std::FILE* out) {

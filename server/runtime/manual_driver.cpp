@@ -11,13 +11,17 @@
 namespace bisnav {
 
 ManualDriverConfig parseManualDriverConfig(const YamlView& b) {
-  b.rejectUnknown({"type", "speed", "lookahead", "goal_tolerance", "loops", "closed", "route"});
+  b.rejectUnknown({"type", "speed", "lookahead", "goal_tolerance", "loops", "closed", "route", "yield_to_pedestrians",
+                   "yield_distance", "yield_margin"});
   ManualDriverConfig c;
   c.speed = b.number("speed", 1.0, 0.05, 10.0);
   c.lookahead = b.number("lookahead", 3.0, 0.5, 20.0);
   c.goal_tolerance = b.number("goal_tolerance", 0.5, 0.05, 10.0);
   c.loops = b.integer("loops", 1, 1, 1000);
   c.closed = b.boolean("closed", false);
+  c.yield_to_pedestrians = b.boolean("yield_to_pedestrians", false);
+  c.yield_distance = b.number("yield_distance", 3.0, 0.0, 50.0);
+  c.yield_margin = b.number("yield_margin", 0.5, 0.0, 10.0);
   const auto pts = b.list("route");
   for (const auto& item : pts) {
     const auto seq = item.items();
@@ -99,9 +103,10 @@ double ManualDriver::project(const Vec2& p, double s_hint) const {
 void ManualDriver::observeTruth(const DriverTruth& truth) {
   truth_ = truth.state;
   have_truth_ = true;
+  if (cfg_.yield_to_pedestrians) peds_ = truth.pedestrians;
 }
 
-Command ManualDriver::tick(const DriverTickInput& /*in*/) {
+Command ManualDriver::tick(const DriverTickInput& in) {
   if (!have_truth_ || finished_) return Command::stop(truth_.phi);
   const auto& lim = model_->params().limits;
   const FlatConfig q = model_->toFlat(truth_);
@@ -129,6 +134,28 @@ Command ManualDriver::tick(const DriverTickInput& /*in*/) {
   const double steer_err = std::abs(phi - truth_.phi);
   v *= std::clamp(1.0 - steer_err / std::max(lim.phi_max, 1e-3), 0.3, 1.0);
   v = std::min(v, std::sqrt(2.0 * 0.5 * lim.a_max * std::max(0.0, remaining)) + 0.05);
+  // Yield: a pedestrian inside the corridor ahead (body frame of R) stops the car.
+  yielding_ = false;
+  if (cfg_.yield_to_pedestrians) {
+    double front = 0.0, half_w = 0.0;
+    for (const auto& p : model_->params().footprint) {
+      front = std::max(front, p.x());
+      half_w = std::max(half_w, std::abs(p.y()));
+    }
+    const double reach = front + cfg_.yield_distance + truth_.v * truth_.v / (2.0 * lim.a_max);
+    const Pose2 inv = truth_.pose().inverse();
+    for (const auto& p : peds_) {
+      const Vec2 b = inv * Vec2(p.x, p.y);
+      if (b.x() > 0.0 && b.x() < reach + p.radius && std::abs(b.y()) < half_w + cfg_.yield_margin + p.radius) {
+        yielding_ = true;
+        break;
+      }
+    }
+    if (yielding_) {
+      yield_time_ += in.dt;
+      return Command{0.0, phi};
+    }
+  }
   return Command{v, phi};
 }
 
@@ -137,6 +164,7 @@ void ManualDriver::addMetrics(nlohmann::json& m) const {
   m["route_progress_m"] = s_;
   m["reached"] = finished_;
   m["max_cross_track_m"] = max_cross_track_;
+  if (cfg_.yield_to_pedestrians) m["yield_time_s"] = yield_time_;
 }
 
 void ManualDriver::addTickLog(nlohmann::json& line) const { line["route_s"] = s_; }

@@ -18,6 +18,9 @@
 //     loops: 1                # times the route is driven (closed routes: last -> first joins)
 //     closed: false           # route returns to its first waypoint
 //     route: [[x, y], [x, y, v_limit], ...]   # map frame, m (and m/s)
+//     yield_to_pedestrians: false   # stop while a pedestrian is in the corridor ahead of the car
+//     yield_distance: 3.0     # m beyond the front of the car (plus the braking distance)
+//     yield_margin: 0.5       # m each side of the car's width
 // Thread-safety: single thread (the runner).
 #include <memory>
 #include <vector>
@@ -38,6 +41,9 @@ struct ManualDriverConfig {
   double goal_tolerance = 0.5;
   int loops = 1;
   bool closed = false;
+  bool yield_to_pedestrians = false;
+  double yield_distance = 3.0;
+  double yield_margin = 0.5;
 };
 
 // Reads the driver block (rejects unknown keys; errors name file:line and key). Throws ConfigError.
@@ -73,6 +79,9 @@ class ManualDriver final : public ScenarioDriver {
   double last_kappa_ = 0.0;
   bool finished_ = false;
   double max_cross_track_ = 0.0;   // m, distance of H to the route
+  std::vector<PedestrianTruth> peds_;
+  bool yielding_ = false;
+  double yield_time_ = 0.0;  // s
 };
 
 }  // namespace bisnav

@@ -1,0 +1,152 @@
+// bisnav sim — the headless scenario runner (issue 3).
+//   bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json]
+//   bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json]
+// run prints the metrics object (scenario_runner.hpp); batch runs seeds S..S+N-1 (S = 1) and
+// summarises every numeric metric generically (mean, min, max, p50, and the seeds of min and max)
+// and every boolean metric as a rate (with the seeds where it was false). Nested objects are
+// flattened to dotted keys ("collisions.pedestrian_at_fault"). wall-clock metrics are summarised
+// too but are the only non-deterministic ones.
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "server/cli/args.hpp"
+#include "server/cli/commands.hpp"
+#include "server/runtime/scenario_runner.hpp"
+
+namespace bisnav::cli {
+namespace {
+
+void flatten(const nlohmann::json& j, const std::string& prefix, std::map<std::string, nlohmann::json>* out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it->is_object()) flatten(*it, key, out);
+    else (*out)[key] = *it;
+  }
+}
+
+nlohmann::json summarise(const std::vector<std::pair<std::uint64_t, nlohmann::json>>& runs) {
+  std::map<std::string, std::vector<std::pair<double, std::uint64_t>>> nums;
+  std::map<std::string, std::vector<std::pair<bool, std::uint64_t>>> bools;
+  std::map<std::string, std::map<std::string, int>> strings;
+  for (const auto& [seed, m] : runs) {
+    std::map<std::string, nlohmann::json> flat;
+    flatten(m, "", &flat);
+    for (const auto& [k, v] : flat) {
+      if (k == "seed") continue;
+      if (v.is_boolean()) bools[k].push_back({v.get<bool>(), seed});
+      else if (v.is_number()) nums[k].push_back({v.get<double>(), seed});
+      else if (v.is_string()) strings[k][v.get<std::string>()]++;
+    }
+  }
+  nlohmann::json out = nlohmann::json::object();
+  for (auto& [k, vals] : nums) {
+    std::vector<double> xs;
+    double sum = 0.0;
+    for (const auto& [v, s] : vals) {
+      xs.push_back(v);
+      sum += v;
+    }
+    std::sort(xs.begin(), xs.end());
+    const auto mn = std::min_element(vals.begin(), vals.end());
+    const auto mx = std::max_element(vals.begin(), vals.end());
+    const std::size_t n = xs.size();
+    const double p50 = n % 2 ? xs[n / 2] : 0.5 * (xs[n / 2 - 1] + xs[n / 2]);
+    out[k] = {{"n", n},          {"mean", sum / static_cast<double>(n)}, {"min", xs.front()}, {"max", xs.back()},
+              {"p50", p50},      {"min_seed", mn->second},               {"max_seed", mx->second}};
+  }
+  for (auto& [k, vals] : bools) {
+    std::size_t t = 0;
+    std::vector<std::uint64_t> false_seeds;
+    for (const auto& [v, s] : vals) {
+      if (v) ++t;
+      else false_seeds.push_back(s);
+    }
+    out[k] = {{"n", vals.size()}, {"rate", static_cast<double>(t) / static_cast<double>(vals.size())},
+              {"false_seeds", false_seeds}};
+  }
+  for (auto& [k, counts] : strings) out[k] = {{"counts", counts}};
+  return out;
+}
+
+int usage(const std::string& why) {
+  std::fprintf(stderr, "bisnav sim: %s\nusage: bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json]\n"
+                       "       bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json]\n", why.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int cmdSim(int argc, char** argv) {
+  try {
+    const Args args(argc, argv, {"realtime", "json"});
+    const auto& pos = args.positional();
+    if (pos.empty()) return usage("missing sub-command (run | batch)");
+    if (pos.size() != 2) return usage("expected one scenario file after '" + pos[0] + "'");
+    const std::string& file = pos[1];
+    if (pos[0] == "run") {
+      args.allowOnly({"seed", "realtime", "log", "json"});
+      RunOptions opt;
+      if (args.has("seed")) {
+        const long s = args.integer("seed", 1);
+        if (s < 0) throw UsageError("--seed must be >= 0");
+        opt.seed = static_cast<std::uint64_t>(s);
+        opt.seed_given = true;
+      }
+      opt.realtime = args.flag("realtime");
+      std::ofstream log;
+      if (args.has("log")) {
+        log.open(args.str("log"), std::ios::binary | std::ios::trunc);
+        if (!log) {
+          std::fprintf(stderr, "bisnav sim: cannot write log '%s'\n", args.str("log").c_str());
+          return 1;
+        }
+        opt.log = &log;
+      }
+      auto r = runScenarioFile(file, opt);
+      if (!r) {
+        std::fprintf(stderr, "bisnav sim: %s\n", r.error().toString().c_str());
+        return 1;
+      }
+      std::cout << (args.flag("json") ? r->dump() : r->dump(2)) << "\n";
+      return 0;
+    }
+    if (pos[0] == "batch") {
+      args.allowOnly({"seeds", "seed0", "json"});
+      const long n = args.integer("seeds", 0);
+      if (n < 1 || n > 100000) throw UsageError("--seeds N must be in [1, 100000]");
+      const long s0 = args.integer("seed0", 1);
+      if (s0 < 0) throw UsageError("--seed0 must be >= 0");
+      auto sc = loadScenarioFile(file);
+      if (!sc) {
+        std::fprintf(stderr, "bisnav sim: %s\n", sc.error().toString().c_str());
+        return 1;
+      }
+      std::vector<std::pair<std::uint64_t, nlohmann::json>> runs;
+      for (long k = 0; k < n; ++k) {
+        RunOptions opt;
+        opt.seed = static_cast<std::uint64_t>(s0 + k);
+        opt.seed_given = true;
+        auto r = runScenario(*sc, opt);
+        if (!r) {
+          std::fprintf(stderr, "bisnav sim: seed %ld: %s\n", s0 + k, r.error().toString().c_str());
+          return 1;
+        }
+        runs.emplace_back(opt.seed, std::move(*r));
+      }
+      nlohmann::json out{{"scenario", sc->name}, {"seeds", n}, {"seed0", s0}, {"metrics", summarise(runs)}};
+      std::cout << (args.flag("json") ? out.dump() : out.dump(2)) << "\n";
+      return 0;
+    }
+    return usage("unknown sub-command '" + pos[0] + "' (run | batch)");
+  } catch (const UsageError& e) {
+    return usage(e.what());
+  }
+}
+
+}  // namespace bisnav::cli
