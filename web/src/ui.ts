@@ -146,6 +146,16 @@ export function bindUi(app: App): void {
   });
   render(store.state, store.state);
 
+  // Read-only hooks for the end-to-end tests: the current view and a way to frame a world box.
+  (window as unknown as { bisnavUi: unknown }).bisnavUi = {
+    view: () => mapView.view,
+    frame: (minX: number, minY: number, maxX: number, maxY: number) => {
+      setFollow(false);
+      mapView.view = fitBox(mapView.view, minX, minY, maxX, maxY, 40);
+      dirty = true;
+    },
+  };
+
   // Drawing loop
   let lastPlots = 0;
   const frame = (now: number) => {

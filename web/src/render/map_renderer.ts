@@ -100,8 +100,8 @@ export class MapRenderer {
         // velocity arrow: 1 s ahead
         this.drawArrow(g, q, worldToScreen(v, { x: ped.x + ped.vx, y: ped.y + ped.vy }), kColors.pedestrian);
       }
-      if (tel.nominal) this.drawNominal(g, tel.nominal, v);
       this.drawCar(g, s, tel.pose, tel.steerFront, tel.steerRear, v);
+      if (tel.nominal) this.drawNominal(g, tel.nominal, v);
     }
   }
 

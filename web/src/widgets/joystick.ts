@@ -67,10 +67,11 @@ export class Joystick {
   }
 
   private placeKnob(jx: number, jy: number): void {
+    // The knob is centred by CSS; move it by the deflection times the free radius.
     const r = this.el_.clientWidth / 2;
     const k = this.knob_.offsetWidth / 2;
-    this.knob_.style.left = `${r - k + jx * (r - k)}px`;
-    this.knob_.style.top = `${r - k - jy * (r - k)}px`;
+    const free = Math.max(0, r - k);
+    this.knob_.style.transform = `translate(calc(-50% + ${jx * free}px), calc(-50% + ${-jy * free}px))`;
   }
 
   private down(e: PointerEvent): void {
