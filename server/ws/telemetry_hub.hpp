@@ -1,0 +1,59 @@
+#pragma once
+// Telemetry fan-out (issue 7 item 5). After each control tick the control thread calls notify()
+// (lock-free flag + one post, never blocks); on the io thread the hub serialises the newest frame
+// ONCE per topic (telemetry, scan, avoidance) plus mission/lease events when their revision
+// changed, copies the session list under its mutex, releases it, and hands each session the
+// shared immutable strings (Beast chat-multi's shared_state::send, with bounded session queues).
+// If the io thread falls behind, notifications coalesce: only the newest frame is serialised.
+// Thread-safety: notify() from any thread; join/leave/publish from the io thread or any thread.
+#include <atomic>
+#include <boost/asio/io_context.hpp>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "server/http/api_routes.hpp"
+
+namespace bisnav::ws {
+
+class WebSocketSession;
+
+enum class Topic : unsigned { kTelemetry = 1, kScan = 2, kAvoidance = 4, kEvent = 8 };
+
+class TelemetryHub : public std::enable_shared_from_this<TelemetryHub> {
+ public:
+  TelemetryHub(boost::asio::io_context& ioc, http::ApiServices& services);
+
+  void join(const std::shared_ptr<WebSocketSession>& s);
+  void leave(const WebSocketSession* s);
+  std::size_t sessions() const;
+
+  // Control thread: a new frame is available from the backend.
+  void notify();
+  // io thread: serialise and fan out the newest frame (public for tests).
+  void publishLatest();
+  // Sends an event string to every session (never dropped).
+  void broadcastEvent(std::shared_ptr<const std::string> msg);
+
+  std::uint64_t framesSerialised() const { return frames_.load(); }
+
+ private:
+  std::vector<std::shared_ptr<WebSocketSession>> snapshotSessions();
+
+  boost::asio::io_context& ioc_;
+  http::ApiServices& services_;
+  std::atomic<bool> pending_{false};
+  mutable std::mutex mu_;
+  std::vector<std::weak_ptr<WebSocketSession>> sessions_;
+  std::uint64_t last_seq_ = 0;              // io thread only
+  std::uint64_t last_mission_rev_ = ~0ull;  // io thread only
+  std::uint64_t last_lease_rev_ = ~0ull;    // io thread only
+  std::atomic<std::uint64_t> frames_{0};
+};
+
+// JSON text of the telemetry / scan messages of docs/api.md.
+std::string telemetryMessage(const http::TelemetryFrame& f, const http::MissionView& m);
+std::string scanMessage(const http::TelemetryFrame& f);
+
+}  // namespace bisnav::ws
