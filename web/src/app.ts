@@ -20,6 +20,7 @@ export class App {
   readonly rest = new RestClient();
   readonly hits = new HitGrid();
   private mount_: Pose = { x: 0, y: 0, theta: 0 };
+  private session_: string | null = null;
   readonly ws: WsClient;
   onNeedLogin: () => void = () => {};
 
@@ -97,7 +98,7 @@ export class App {
       /* optional */
     }
     try {
-      const l = decodeLease(await this.rest.get('/lease'));
+      const l = decodeLease(await this.rest.get('/lease'), this.session_);
       this.store.dispatch({ type: 'lease', holder: l.holder, mine: l.mine });
     } catch {
       /* optional */
@@ -126,8 +127,10 @@ export class App {
       case 'hello': {
         const role = decodeRole(m.role);
         if (role && typeof m.username === 'string') this.store.dispatch({ type: 'login', user: m.username, role });
-        const l = decodeLease(m.lease);
+        this.session_ = typeof m.session === 'string' ? m.session : null;
+        const l = decodeLease(m.lease, this.session_);
         this.store.dispatch({ type: 'lease', holder: l.holder, mine: l.mine });
+        if (m.mission !== undefined) this.applyMission(m.mission, undefined);
         break;
       }
       case 'telemetry': {
@@ -163,7 +166,7 @@ export class App {
         }
         break;
       case 'lease': {
-        const l = decodeLease(m.lease);
+        const l = decodeLease(m.lease, this.session_);
         this.store.dispatch({ type: 'lease', holder: l.holder, mine: l.mine });
         break;
       }
@@ -199,7 +202,7 @@ export class App {
 
   async takeControl(force = false): Promise<void> {
     await this.run('take control', async () => {
-      const l = decodeLease(await this.rest.post('/lease', { force }));
+      const l = decodeLease(await this.rest.post('/lease', { force }), this.session_);
       this.store.dispatch({ type: 'lease', holder: l.holder, mine: l.mine });
     });
   }
@@ -293,7 +296,7 @@ export class App {
   private async ensureLease(): Promise<void> {
     if (this.store.state.lease.mine) return;
     try {
-      const l = decodeLease(await this.rest.get('/lease'));
+      const l = decodeLease(await this.rest.get('/lease'), this.session_);
       this.store.dispatch({ type: 'lease', holder: l.holder, mine: l.mine });
     } catch {
       /* optional */

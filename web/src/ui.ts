@@ -224,9 +224,22 @@ function render(s: AppState, prev: AppState): void {
   const leaseFree = s.lease.holder === null;
   if (vo && s.role !== null && !(roleMayDrive(s) && leaseFree && s.connection === 'open')) {
     banner.hidden = false;
-    if (banner.dataset.text !== vo) {
-      banner.dataset.text = vo;
-      banner.textContent = `View only \u2014 ${vo}`;
+    const canForce = s.role === 'admin' && s.lease.holder !== null && !s.lease.mine && s.connection === 'open';
+    const key = `${vo}|${canForce}`;
+    if (banner.dataset.text !== key) {
+      banner.dataset.text = key;
+      banner.textContent = '';
+      const span = document.createElement('span');
+      span.textContent = `View only \u2014 ${vo}`;
+      banner.appendChild(span);
+      if (canForce) {
+        const b = document.createElement('button');
+        b.className = 'btn';
+        b.textContent = 'Take over';
+        b.setAttribute('data-testid', 'take-over');
+        b.addEventListener('click', () => banner.dispatchEvent(new CustomEvent('takeover')));
+        banner.appendChild(b);
+      }
     }
   } else {
     banner.hidden = true;
@@ -270,7 +283,7 @@ function render(s: AppState, prev: AppState): void {
     ol.innerHTML = '';
     for (const e of s.events.slice(-12).reverse()) {
       const li = document.createElement('li');
-      li.className = e.kind;
+      li.className = `ev-${e.kind}`;
       li.textContent = e.text;
       ol.appendChild(li);
     }

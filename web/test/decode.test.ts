@@ -149,3 +149,17 @@ describe('scan and avoidance', () => {
     expect(decodeDistribution({ vCells: 2, phiCells: 2, values: [1, 2, 3] })).toBeNull();
   });
 });
+
+describe('lease ownership from broadcast frames', () => {
+  it('a broadcast lease (no mine) is mine when its session matches the hello session', () => {
+    const frame = { held: true, user: 'alice', session: 's-1a2b3c', since: 3, mine: false };
+    expect(decodeLease(frame, 's-1a2b3c')).toEqual({ holder: 'alice', mine: true });
+    expect(decodeLease(frame, 's-ffffff')).toEqual({ holder: 'alice', mine: false });
+    expect(decodeLease(frame, null)).toEqual({ holder: 'alice', mine: false });
+  });
+  it('scan frames carry their own laser mount', () => {
+    const s = decodeScan({ pose: { x: 0, y: 0, theta: 0 }, vehicleFromLaser: { x: 1, y: 0, theta: 0 }, angleMin: 0, angleIncrement: 0, rangeMax: 10, ranges: [2] }, { x: 0, y: 0, theta: 0 })!;
+    expect(s.origin.x).toBeCloseTo(1);
+    expect(s.points[0].x).toBeCloseTo(3);
+  });
+});

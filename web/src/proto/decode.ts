@@ -66,9 +66,14 @@ export interface LeaseInfo {
   mine: boolean;
 }
 
-export function decodeLease(v: unknown): LeaseInfo {
+/**
+ * Lease JSON -> holder and whether this session holds it. Broadcast lease frames carry no
+ * per-session `mine`, so it is also derived from the session id prefix the hello frame gave us.
+ */
+export function decodeLease(v: unknown, mySession: string | null = null): LeaseInfo {
   if (!isObj(v) || v.held !== true) return { holder: null, mine: false };
-  return { holder: str(v.user) || null, mine: v.mine === true };
+  const bySession = mySession !== null && typeof v.session === 'string' && v.session === mySession;
+  return { holder: str(v.user) || null, mine: v.mine === true || bySession };
 }
 
 export interface MissionInfo {
@@ -207,6 +212,7 @@ export function decodeScan(v: unknown, mount: Pose): LaserScanView | null {
   const a0 = num(v.angleMin, 0);
   const da = num(v.angleIncrement, 0);
   const rmax = num(v.rangeMax, Infinity);
+  mount = decodePose(v.vehicleFromLaser) ?? mount;
   const c = Math.cos(pose.theta);
   const s = Math.sin(pose.theta);
   const ox = pose.x + c * mount.x - s * mount.y;
