@@ -141,6 +141,58 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   auto timeLeft = [&] { return deadline - clock.now(); };
 
   // ---- Step 1+2: holonomic path, approximation by subdivision --------------------------------
+  // approx(a, b) of §6.1 step 2 along a polyline of configurations: keep SM(G(a), G(b)) if it is
+  // admissible and collision-free, else split at the middle; below min_subdivision_m the section
+  // stalls and is repaired by the flat-space search (§6.2 mitigation). Appends nodes to `out`
+  // (whose last node is G(0)).
+  auto approximate = [&](const std::vector<FlatConfig>& poly, const std::vector<double>& cum,
+                         std::vector<FlatConfig>& out, int* repairs) {
+    std::vector<std::pair<double, double>> todo{{0.0, cum.back()}};
+    while (!todo.empty()) {
+      if (ctx.stop()) return false;
+      auto [a, b] = todo.back();
+      todo.pop_back();
+      const FlatConfig qa = out.back(), qb = alongPolyline(poly, cum, b);
+      if (lp.connect(qa, qb)) { out.push_back(qb); continue; }
+      if (b - a > options_.min_subdivision_m) {
+        const double mid = 0.5 * (a + b);
+        todo.push_back({mid, b});
+        todo.push_back({a, mid});
+        continue;
+      }
+      // Stall (§6.2 caution: e.g. a curvature jump or a lateral move of the step-1 path). First
+      // skip ahead / back off along the same path: a longer local path absorbs the jump.
+      bool bridged = false;
+      for (int back = 0; back <= 3 && !bridged; ++back) {
+        if (out.size() < static_cast<std::size_t>(back) + 1) break;
+        const FlatConfig from = out[out.size() - 1 - static_cast<std::size_t>(back)];
+        for (double d : {0.3, 0.7, 1.2, 2.0, 3.0, 4.5}) {
+          const double b2 = std::min(cum.back(), b + d);
+          if (!lp.connect(from, alongPolyline(poly, cum, b2))) { if (b2 >= cum.back()) break; continue; }
+          out.resize(out.size() - static_cast<std::size_t>(back));
+          out.push_back(alongPolyline(poly, cum, b2));
+          while (!todo.empty() && todo.back().second <= b2) todo.pop_back();
+          if (!todo.empty()) todo.back().first = b2;
+          bridged = true;
+          break;
+        }
+      }
+      if (bridged) continue;
+      if (++*repairs > 6) return false;
+      double b2 = std::min(cum.back(), b + 1.5);
+      while (!todo.empty() && todo.back().second <= b2) todo.pop_back();
+      if (!todo.empty()) todo.back().first = b2; else b2 = cum.back();
+      const FlatConfig qb2 = alongPolyline(poly, cum, b2);
+      const double saved = sub_deadline;
+      sub_deadline = clock.now() + 0.25 * timeLeft();
+      std::vector<FlatConfig> rep = planning_internal::flatSearch(ctx, qa, qb2);
+      sub_deadline = saved;
+      if (rep.size() < 2) return false;
+      out.insert(out.end(), rep.begin() + 1, rep.end());
+    }
+    return true;
+  };
+
   std::vector<FlatConfig> nodes;
   if (lp.connect(qs, qg)) {
     nodes = {qs, qg};
@@ -162,46 +214,32 @@ PlanResult Planner::plan(const PlanRequest& req) const {
       holo.back() = qg;
       std::vector<double> cum(holo.size(), 0.0);
       for (std::size_t i = 1; i < holo.size(); ++i) cum[i] = cum[i - 1] + holoDist(holo[i - 1], holo[i], lp.radius());
-      // approx(a, b): keep SM(G(a), G(b)) if admissible and free, else split at the middle.
-      std::vector<std::pair<double, double>> todo{{0.0, cum.back()}};
       std::vector<FlatConfig> out{qs};
       int repairs = 0;
-      bool failed = false;
-      while (!todo.empty() && !failed) {
-        if (ctx.stop()) { failed = true; break; }
-        auto [a, b] = todo.back();
-        todo.pop_back();
-        const FlatConfig qa = out.back(), qb = alongPolyline(holo, cum, b);
-        if (lp.connect(qa, qb)) { out.push_back(qb); continue; }
-        if (b - a > options_.min_subdivision_m) {
-          const double mid = 0.5 * (a + b);
-          todo.push_back({mid, b});
-          todo.push_back({a, mid});
-          continue;
-        }
-        // Stall (§6.2 caution): repair this section with the flat-space search up to a bit further.
-        if (++repairs > 6) { failed = true; break; }
-        double b2 = b;
-        if (!todo.empty()) { b2 = std::min(cum.back(), b + 1.5); while (!todo.empty() && todo.back().second <= b2) todo.pop_back(); if (!todo.empty()) todo.back().first = b2; }
-        const FlatConfig qb2 = alongPolyline(holo, cum, b2);
-        sub_deadline = clock.now() + 0.25 * timeLeft();
-        std::vector<FlatConfig> rep = planning_internal::flatSearch(ctx, qa, qb2);
-        sub_deadline = deadline;
-        if (rep.size() < 2) { failed = true; break; }
-        out.insert(out.end(), rep.begin() + 1, rep.end());
-        res.stage = "two-step+repair";
-      }
-      if (!failed) {
+      if (approximate(holo, cum, out, &repairs)) {
         nodes = std::move(out);
-        if (res.stage.empty()) res.stage = "two-step";
+        res.stage = repairs > 0 ? "two-step+repair" : "two-step";
+      }
+    }
+    // RS-guided variant: the step-1 path is a Reeds-Shepp path (feasible, curvature jumps) with a
+    // slightly larger radius, approximated piece by piece (cusps kept as nodes).
+    if (nodes.empty() && !ctx.stop()) {
+      sub_deadline = deadline;
+      const double rho = 1.1 / lp.kappaMax();
+      std::vector<planning_internal::GuidePiece> guide = planning_internal::reedsSheppGuide(ctx, qs, qg, rho);
+      std::vector<FlatConfig> out{qs};
+      bool ok = !guide.empty();
+      int repairs = 0;
+      for (const auto& piece : guide) {
+        if (!ok) break;
+        ok = approximate(piece.pts, piece.cum, out, &repairs);
+      }
+      if (ok) {
+        nodes = std::move(out);
+        res.stage = repairs > 0 ? "rs-guided+repair" : "rs-guided";
       }
     }
     sub_deadline = deadline;
-  }
-  // ---- Fallback: flat-space search on the whole query ------------------------------------
-  if (nodes.empty() && !ctx.stop()) {
-    nodes = planning_internal::flatSearch(ctx, qs, qg);
-    res.stage = "flat-rrt";
   }
   if (nodes.size() < 2) {
     res.stage.clear();

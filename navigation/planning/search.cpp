@@ -9,6 +9,7 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/datastructures/NearestNeighborsSqrtApprox.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -177,7 +178,159 @@ std::vector<FlatConfig> runRrtConnect(const SearchContext& ctx, const FlatConfig
   return out;
 }
 
+// ---- Reeds-Shepp guide (RS-guided two-step) --------------------------------------------------
+class GuideSpace : public ob::ReedsSheppStateSpace {
+ public:
+  using ob::ReedsSheppStateSpace::ReedsSheppStateSpace;
+  using ob::ReedsSheppStateSpace::interpolate;
+};
+
+FlatConfig se2Config(const ob::State* s) {
+  const auto* v = s->as<ob::SE2StateSpace::StateType>();
+  return {v->getX(), v->getY(), v->getYaw(), 0.0};
+}
+
+class Se2Sampler : public ob::StateSampler {
+ public:
+  Se2Sampler(const ob::StateSpace* space, const SearchContext& ctx) : ob::StateSampler(space), ctx_(ctx) {}
+  void sampleUniform(ob::State* s) override {
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    auto* v = s->as<ob::SE2StateSpace::StateType>();
+    v->setX(ctx_.lo.x() + u01(*ctx_.rng) * (ctx_.hi.x() - ctx_.lo.x()));
+    v->setY(ctx_.lo.y() + u01(*ctx_.rng) * (ctx_.hi.y() - ctx_.lo.y()));
+    v->setYaw(-kPi + 2 * kPi * u01(*ctx_.rng));
+  }
+  void sampleUniformNear(ob::State* s, const ob::State* near, double d) override {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    auto* v = s->as<ob::SE2StateSpace::StateType>();
+    const auto* n = near->as<ob::SE2StateSpace::StateType>();
+    v->setX(n->getX() + d * u(*ctx_.rng)); v->setY(n->getY() + d * u(*ctx_.rng)); v->setYaw(wrapAngle(n->getYaw() + u(*ctx_.rng)));
+    space_->enforceBounds(s);
+  }
+  void sampleGaussian(ob::State* s, const ob::State* mean, double sd) override { sampleUniformNear(s, mean, sd); }
+
+ private:
+  const SearchContext& ctx_;
+};
+
+class GuideMotionValidator : public ob::MotionValidator {
+ public:
+  GuideMotionValidator(const ob::SpaceInformationPtr& si, const SearchContext& ctx, double rho)
+      : ob::MotionValidator(si), ctx_(ctx), rho_(rho) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    const auto* space = si_->getStateSpace()->as<GuideSpace>();
+    const double len = space->distance(a, b);
+    const int n = std::max(1, static_cast<int>(std::ceil(len * (1.0 + ctx_.lp->radius() / rho_) / ctx_.lp->step())));
+    ob::State* s = si_->allocState();
+    const auto path = space->reedsShepp(a, b);
+    bool ok = true;
+    for (int i = 1; i <= n && ok; ++i) {
+      space->interpolate(a, path, static_cast<double>(i) / n, s);
+      ok = ctx_.lp->valid(se2Config(s));
+    }
+    si_->freeState(s);
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last) const override {
+    const bool ok = checkMotion(a, b);
+    if (!ok) {
+      if (last.first) si_->copyState(last.first, a);
+      last.second = 0.0;
+    }
+    return ok;
+  }
+
+ private:
+  const SearchContext& ctx_;
+  double rho_;
+};
+
 }  // namespace
+
+std::vector<GuidePiece> reedsSheppGuide(const SearchContext& ctx, const FlatConfig& start, const FlatConfig& goal,
+                                        double rho) {
+  quietOmpl();
+  auto space = std::make_shared<GuideSpace>(rho);
+  ob::RealVectorBounds b(2);
+  b.setLow(0, ctx.lo.x()); b.setHigh(0, ctx.hi.x());
+  b.setLow(1, ctx.lo.y()); b.setHigh(1, ctx.hi.y());
+  space->setBounds(b);
+  space->setStateSamplerAllocator([&ctx](const ob::StateSpace* s) { return std::make_shared<Se2Sampler>(s, ctx); });
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([&ctx](const ob::State* s) { return ctx.lp->valid(se2Config(s)); });
+  auto mv = std::make_shared<GuideMotionValidator>(si, ctx, rho);
+  si->setMotionValidator(mv);
+  si->setup();
+  ob::ScopedState<ob::SE2StateSpace> s(space), g(space);
+  s->setXY(start.x, start.y); s->setYaw(start.tau);
+  g->setXY(goal.x, goal.y); g->setYaw(goal.tau);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(s, g, 1e-9);
+  auto planner = std::make_shared<og::RRTConnect>(si);
+  planner->setNearestNeighbors<ompl::NearestNeighborsSqrtApprox>();
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  ob::PlannerTerminationCondition ptc([&ctx] { return ctx.stop(); });
+  std::vector<GuidePiece> out;
+  if (planner->solve(ptc) != ob::PlannerStatus::EXACT_SOLUTION) return out;
+  auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  std::vector<ob::State*> st(path->getStates().begin(), path->getStates().end());
+  // Shortcuts with the per-plan RNG (OMPL's simplifier would use the process-wide RNG).
+  for (int it = 0; it < 60 && st.size() > 2 && !ctx.stop(); ++it) {
+    std::uniform_int_distribution<std::size_t> pick(0, st.size() - 1);
+    std::size_t i = pick(*ctx.rng), j = pick(*ctx.rng);
+    if (i > j) std::swap(i, j);
+    if (j < i + 2) continue;
+    if (mv->checkMotion(st[i], st[j])) st.erase(st.begin() + static_cast<std::ptrdiff_t>(i) + 1, st.begin() + static_cast<std::ptrdiff_t>(j));
+  }
+  // Dense samples with curvature and direction; split into same-direction pieces.
+  ob::State* tmp = si->allocState();
+  GuidePiece cur;
+  auto push = [&](const FlatConfig& q, int dir) {
+    if (cur.pts.empty()) cur.dir = dir;
+    if (dir != cur.dir) {
+      FlatConfig last = cur.pts.back();
+      last.kappa = 0.0;  // the car stands at a cusp: any kappa is reachable; 0 is the neutral choice
+      cur.pts.back() = last;
+      out.push_back(std::move(cur));
+      cur = GuidePiece{};
+      cur.dir = dir;
+      cur.pts.push_back(last);
+    }
+    cur.pts.push_back(q);
+  };
+  for (std::size_t i = 0; i + 1 < st.size(); ++i) {
+    const auto rs = space->reedsShepp(st[i], st[i + 1]);
+    const double total = rs.length();
+    double acc = 0.0;
+    for (int k = 0; k < 5; ++k) {
+      const double l = rs.length_[k];
+      if (std::abs(l) < 1e-9) continue;
+      const double kap = rs.type_[k] == ob::ReedsSheppStateSpace::RS_LEFT ? 1.0 / rho
+                         : rs.type_[k] == ob::ReedsSheppStateSpace::RS_RIGHT ? -1.0 / rho : 0.0;
+      const int dir = l > 0 ? 1 : -1;
+      const int n = std::max(1, static_cast<int>(std::ceil(std::abs(l) * rho / 0.05)));
+      for (int j = (out.empty() && cur.pts.empty() && acc == 0.0) ? 0 : 1; j <= n; ++j) {
+        const double t = (acc + std::abs(l) * j / n) / total;
+        space->interpolate(st[i], rs, std::min(t, 1.0), tmp);
+        FlatConfig q = se2Config(tmp);
+        q.kappa = kap;
+        if (j == 0) { q = start; }
+        push(q, dir);
+      }
+      acc += std::abs(l);
+    }
+  }
+  si->freeState(tmp);
+  if (!cur.pts.empty()) out.push_back(std::move(cur));
+  if (!out.empty()) out.back().pts.back() = goal;
+  for (GuidePiece& p : out) {
+    p.cum.assign(p.pts.size(), 0.0);
+    for (std::size_t i = 1; i < p.pts.size(); ++i)
+      p.cum[i] = p.cum[i - 1] + std::hypot(p.pts[i].x - p.pts[i - 1].x, p.pts[i].y - p.pts[i - 1].y);
+  }
+  return out;
+}
 
 std::vector<FlatConfig> holonomicPath(const SearchContext& ctx, const FlatConfig& start, const FlatConfig& goal) {
   FlatConfig s = start, g = goal;

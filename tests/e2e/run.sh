@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end browser tests of the bisnav UI against a real bisnavd in simulation.
-#   tests/e2e/run.sh            (uses $BUILD_DIR/bin/bisnavd, default build/bin/bisnavd)
-# Env: BISNAVD (binary), BUILD_DIR, BISNAV_E2E_OUT (screenshots, default test-output/e2e),
+#   tests/e2e/run.sh [BUILD_DIR]   (uses BUILD_DIR/bin/bisnavd; default $BUILD_DIR or build/)
+# Env: BISNAVD (binary), BUILD_DIR, BISNAV_E2E_ALLOW_MISSING_SERVER=1 (exit 0 when bisnavd is not built), BISNAV_E2E_OUT (screenshots, default test-output/e2e),
 #      BISNAV_E2E_CONFIG (config template with @PORT@ @STATE_DIR@ @WEB_ROOT@ @REPO@; default
 #      tests/e2e/bisnavd.e2e.yaml.in), BISNAV_CHROMIUM (default /usr/bin/chromium).
 # Starts bisnavd on a free loopback port with a temporary config/state directory, creates the admin
@@ -9,12 +9,15 @@
 # playwright-core driving Debian's Chromium), stops the server. Exit status = the suite's.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-BUILD_DIR=${BUILD_DIR:-$ROOT/build}
+BUILD_DIR=${1:-${BUILD_DIR:-$ROOT/build}}
 BISNAVD=${BISNAVD:-$BUILD_DIR/bin/bisnavd}
 TEMPLATE=${BISNAV_E2E_CONFIG:-$ROOT/tests/e2e/bisnavd.e2e.yaml.in}
 export BISNAV_E2E_OUT=${BISNAV_E2E_OUT:-$ROOT/test-output/e2e}
 
 die() { echo "e2e: $*" >&2; exit 1; }
+if [[ ! -x "$BISNAVD" && "${BISNAV_E2E_ALLOW_MISSING_SERVER:-0}" == "1" ]]; then
+  echo "e2e: SKIPPED — no bisnavd binary at $BISNAVD (BISNAV_E2E_ALLOW_MISSING_SERVER=1)"; exit 0
+fi
 [[ -x "$BISNAVD" ]] || die "no bisnavd binary at $BISNAVD (build it: cmake --build $BUILD_DIR --target bisnavd, or set BISNAVD)"
 [[ -x "${BISNAV_CHROMIUM:-/usr/bin/chromium}" ]] || die "no Chromium at ${BISNAV_CHROMIUM:-/usr/bin/chromium} (apt-get install chromium)"
 command -v node >/dev/null || die "node is not installed"
@@ -29,12 +32,14 @@ if [[ ! -f "$ROOT/web/dist/index.html" ]] || [[ -n "$(find "$ROOT/web/src" "$ROO
 fi
 
 TMP=$(mktemp -d -t bisnav-e2e.XXXXXX)
-PID=""
+PIDFILE="$TMP/bisnavd.pid"
 cleanup() {
-  if [[ -n "$PID" ]] && kill -0 "$PID" 2>/dev/null; then
-    kill -TERM "$PID" 2>/dev/null || true
-    for _ in $(seq 1 50); do kill -0 "$PID" 2>/dev/null || break; sleep 0.2; done
-    kill -KILL "$PID" 2>/dev/null || true
+  local pid
+  pid=$(cat "$PIDFILE" 2>/dev/null || true)
+  if [[ -n "$pid" ]] && kill -0 "$pid" 2>/dev/null; then
+    kill -TERM "$pid" 2>/dev/null || true
+    for _ in $(seq 1 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+    kill -KILL "$pid" 2>/dev/null || true
   fi
   rm -rf "$TMP"
 }
@@ -51,18 +56,28 @@ ADMIN_PASS=$(node -e "console.log(require('crypto').randomBytes(12).toString('he
 printf '%s\n' "$ADMIN_PASS" | "$BISNAVD" --config "$TMP/bisnavd.yaml" --set-password "$ADMIN_USER" --role admin >/dev/null \
   || die "bisnavd --set-password failed"
 
-"$BISNAVD" --config "$TMP/bisnavd.yaml" >"$TMP/bisnavd.log" 2>&1 &
-PID=$!
+# start.sh (re)starts the server and waits for /api/v1/health; the suite uses it for the
+# reconnect-after-restart step (same config and state directory, so users and maps persist).
 URL="http://127.0.0.1:$PORT"
-for _ in $(seq 1 150); do
-  if node -e "fetch('$URL/api/v1/health').then(r=>process.exit(r.ok?0:1),()=>process.exit(1))"; then break; fi
-  kill -0 "$PID" 2>/dev/null || { cat "$TMP/bisnavd.log" >&2; die "bisnavd exited at start-up"; }
+cat > "$TMP/start.sh" <<START
+#!/usr/bin/env bash
+set -euo pipefail
+"$BISNAVD" --config "$TMP/bisnavd.yaml" >>"$TMP/bisnavd.log" 2>&1 &
+echo \$! > "$PIDFILE"
+for _ in \$(seq 1 150); do
+  node -e "fetch('$URL/api/v1/health').then(r=>process.exit(r.ok?0:1),()=>process.exit(1))" && exit 0
+  kill -0 "\$(cat "$PIDFILE")" 2>/dev/null || { echo "bisnavd exited at start-up" >&2; tail -n 30 "$TMP/bisnavd.log" >&2; exit 1; }
   sleep 0.2
 done
-echo "e2e: bisnavd pid $PID on $URL (log $TMP/bisnavd.log)"
+echo "bisnavd did not answer /api/v1/health within 30 s" >&2; exit 1
+START
+chmod +x "$TMP/start.sh"
+"$TMP/start.sh" || die "could not start bisnavd"
+echo "e2e: bisnavd pid $(cat "$PIDFILE") on $URL (log $TMP/bisnavd.log)"
 
 set +e
 BISNAV_URL="$URL" BISNAV_ADMIN_USER="$ADMIN_USER" BISNAV_ADMIN_PASS="$ADMIN_PASS" \
+  BISNAV_E2E_PIDFILE="$PIDFILE" BISNAV_E2E_START="$TMP/start.sh" \
   node --test --test-concurrency=1 --test-reporter=spec "$ROOT/tests/e2e/suite.test.mjs"
 RC=$?
 set -e

@@ -319,3 +319,37 @@ step('a viewer in a second browser cannot drive', ['login'], async () => {
 step('no uncaught page errors in the operator browser', ['login'], async () => {
   assert.deepEqual(op.errors, []);
 });
+
+step('reconnects by itself after a server restart, and says so meanwhile', ['login'], async () => {
+  const pidfile = process.env.BISNAV_E2E_PIDFILE;
+  const start = process.env.BISNAV_E2E_START;
+  assert.ok(pidfile && start, 'run.sh provides BISNAV_E2E_PIDFILE and BISNAV_E2E_START');
+  const { readFileSync } = await import('node:fs');
+  const { execFileSync } = await import('node:child_process');
+  const { page } = op;
+  const pid = Number(readFileSync(pidfile, 'utf8').trim());
+  process.kill(pid, 'SIGTERM');
+  await page.waitForFunction(() => document.querySelector('[data-testid="connection"]')?.dataset.status !== 'open', null, { timeout: 15000 });
+  await page.waitForFunction(() => /Disconnected/.test(document.querySelector('[data-testid="why-stopped"]')?.textContent ?? ''), null, { timeout: 5000 });
+  await shot(page, 'disconnected');
+  for (let i = 0; i < 100; i++) {
+    try { process.kill(pid, 0); } catch { break; }
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  execFileSync(start, { stdio: 'inherit' });
+  // Either the session survived the restart and the socket reconnects, or the UI asks for a new
+  // login (sessions kept in memory only); both are handled without reloading the page.
+  await page.waitForFunction(() => document.querySelector('[data-testid="connection"]')?.dataset.status === 'open'
+    || !document.querySelector('[data-testid="login"]')?.hidden, null, { timeout: 30000 });
+  if (await page.getByTestId('login').isVisible()) {
+    console.log('# after the restart the server had forgotten the session: the UI asked to log in again');
+    await shot(page, 'relogin');
+    await page.getByTestId('login-user').fill(kOp.username);
+    await page.getByTestId('login-password').fill(kOp.password);
+    await page.getByTestId('login-submit').tap();
+    await page.waitForFunction(() => document.querySelector('[data-testid="connection"]')?.dataset.status === 'open', null, { timeout: 20000 });
+  }
+  await page.waitForTimeout(500);
+  await shot(page, 'reconnected');
+  assert.match(await page.getByTestId('user').textContent(), /e2e-operator/);
+}, 60000);

@@ -3,7 +3,7 @@
 // touches the DOM except the confirm/login hooks passed in.
 import { Store, roleMayDrive } from './state/store';
 import type { Pose } from './state/types';
-import { RestClient, errorText } from './proto/api';
+import { ApiError, RestClient, errorText } from './proto/api';
 import { WsClient } from './proto/ws_client';
 import {
   decodeDistribution, decodeFactsheet, decodeLaserMount, decodeLease, decodeMaps, decodeMe, decodeMission,
@@ -33,6 +33,11 @@ export class App {
         void this.refresh();
       },
       onMessage: (m) => this.onMessage(m),
+      onRetry: (n) => {
+        // A restarted server may have forgotten our session: ask for a new login instead of
+        // retrying an upgrade that can only fail with 401.
+        if (n >= 2 && n % 2 === 0) void this.checkSession();
+      },
     });
   }
 
@@ -54,6 +59,20 @@ export class App {
       /* not logged in */
     }
     this.onNeedLogin();
+  }
+
+  private async checkSession(): Promise<void> {
+    try {
+      await this.rest.get('/auth/me');
+    } catch (e) {
+      if (e instanceof ApiError && e.status === 401 && this.store.state.user !== null) {
+        this.ws.stop();
+        this.rest.csrfToken = null;
+        this.store.dispatch({ type: 'logout' });
+        this.toast('Session ended (server restarted?): please log in again', 'error');
+        this.onNeedLogin();
+      }
+    }
   }
 
   async login(username: string, password: string): Promise<string | null> {

@@ -58,4 +58,16 @@ std::vector<FlatConfig> holonomicPath(const SearchContext& ctx, const FlatConfig
 // Returns the chain of nodes; every consecutive pair connects with LocalPlanner::connect.
 std::vector<FlatConfig> flatSearch(const SearchContext& ctx, const FlatConfig& start, const FlatConfig& goal);
 
+// A same-direction piece of a Reeds-Shepp guide path: dense configurations (kappa = the RS segment's
+// curvature), cumulative chord length. Consecutive pieces share their cusp configuration.
+struct GuidePiece {
+  std::vector<FlatConfig> pts;
+  std::vector<double> cum;
+  int dir = 1;
+};
+// RS-guided variant of step 1 (OMPL ReedsSheppStateSpace + RRTConnect, seeded sampler, curve-spaced
+// motion checks, own shortcuts). Empty on failure.
+std::vector<GuidePiece> reedsSheppGuide(const SearchContext& ctx, const FlatConfig& start, const FlatConfig& goal,
+                                        double rho);
+
 }  // namespace bisnav::planning_internal

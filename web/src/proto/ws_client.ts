@@ -18,6 +18,8 @@ export interface WsClientOptions {
   onStatus: (s: ConnectionStatus) => void;
   onMessage: (msg: unknown) => void;
   onOpen?: () => void;
+  /** Called before each retry with the number of consecutive failed attempts (1, 2, ...). */
+  onRetry?: (failures: number) => void;
 }
 
 export class WsClient {
@@ -27,6 +29,7 @@ export class WsClient {
   private watchdog_: number | null = null;
   private lastRx_ = 0;
   private stopped_ = true;
+  private failures_ = 0;
 
   constructor(private readonly opt_: WsClientOptions) {}
 
@@ -81,6 +84,7 @@ export class WsClient {
     ws.onopen = () => {
       if (this.ws_ !== ws) return;
       this.backoff_ = null;
+      this.failures_ = 0;
       this.lastRx_ = Date.now();
       this.opt_.onStatus('open');
       this.opt_.onOpen?.();
@@ -117,6 +121,9 @@ export class WsClient {
   private scheduleRetry(): void {
     if (this.stopped_) return;
     this.backoff_ = nextBackoff(this.backoff_);
+    this.failures_++;
+    this.opt_.onRetry?.(this.failures_);
+    if (this.stopped_) return;
     if (this.retryTimer_ !== null) window.clearTimeout(this.retryTimer_);
     this.opt_.onStatus('closed');
     this.retryTimer_ = window.setTimeout(() => {
