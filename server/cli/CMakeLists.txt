@@ -4,7 +4,9 @@ add_executable(bisnav
   args.cpp
   cmd_kinematics.cpp
   cmd_sim.cpp
+  cmd_plan.cpp
 )
 target_link_libraries(bisnav PRIVATE bisnav_kinematics bisnav_config nlohmann_json::nlohmann_json bisnav_warnings)
 install(TARGETS bisnav RUNTIME DESTINATION bin)
 target_link_libraries(bisnav PRIVATE bisnav_scenario)
+target_link_libraries(bisnav PRIVATE bisnav_planning bisnav_grid_io bisnav_distance_field)

@@ -5,5 +5,6 @@ namespace bisnav::cli {
 
 int cmdKinematics(int argc, char** argv);
 int cmdSim(int argc, char** argv);
+int cmdPlan(int argc, char** argv);
 
 }  // namespace bisnav::cli
