@@ -105,6 +105,18 @@ AvoidanceResult BayesianAvoidance::fuse(double vd, double phid, std::span<const 
   best.v = gridV(ia);
   best.phi = gridPhi(ib);
   best.density = best_val;
+  if (opt_.refine) {
+    // Vertex of the parabola through three neighbouring values, on each axis (interior cells only).
+    auto vertex = [](double lo, double mid, double hi) {
+      const double den = lo - 2.0 * mid + hi;
+      return den < 0.0 ? std::clamp(0.5 * (lo - hi) / den, -0.5, 0.5) : 0.0;
+    };
+    const double dv = (opt_.v_max - opt_.v_min) / (nv - 1), dp = 2.0 * opt_.phi_max / (np - 1);
+    if (ia > 0 && ia + 1 < nv)
+      best.v += dv * vertex(density(best.v - dv, best.phi), best_val, density(best.v + dv, best.phi));
+    if (ib > 0 && ib + 1 < np)
+      best.phi += dp * vertex(density(gridV(ia), best.phi - dp), best_val, density(gridV(ia), best.phi + dp));
+  }
   double wmax = -1.0;
   for (int i = 0; i < n; ++i) {
     const double w = gv_[static_cast<std::size_t>(i) * static_cast<std::size_t>(nv) + static_cast<std::size_t>(ia)] *

@@ -37,6 +37,7 @@ struct AvoidanceOptions {
   int display_v = 26;                    // coarse grid for display (paper Fig. 8)
   int display_phi = 17;
   FusionKind fusion = FusionKind::kMixture;
+  bool refine = false;                   // mixture: parabolic sub-cell refinement of the argmax (|shift| <= 1/2 cell)
   SectorModelParams model;
 };
 

@@ -4,7 +4,9 @@
 //   * the nominal position has stayed frozen longer than frozen_timeout_s,
 //   * the car is blocked: the avoidance keeps |V| < blocked_speed while the law asks for more than
 //     blocked_desired_min, for longer than blocked_timeout_s,
-//   * the deviation |H* - H| exceeds deviation_max.
+//   * the deviation |H* - H| exceeds deviation_max,
+//   * the nominal time has reached the end of the plan but the goal is not reached, for end_timeout_s
+//     (e.g. an avoidance manoeuvre left the car beside the path's end).
 // After a trigger the monitor stays quiet for cooldown_s (a plan is being computed / handed over).
 // Value type, no allocation, not thread-safe.
 #include <cstdint>
@@ -12,7 +14,7 @@
 
 namespace bisnav {
 
-enum class ReplanReason : std::uint8_t { kNone, kFrozenTooLong, kBlocked, kDeviation };
+enum class ReplanReason : std::uint8_t { kNone, kFrozenTooLong, kBlocked, kDeviation, kEndNotReached };
 std::string_view replanReasonName(ReplanReason r);
 
 struct ReplanOptions {
@@ -21,6 +23,7 @@ struct ReplanOptions {
   double blocked_speed = 0.05;        // m/s
   double blocked_desired_min = 0.1;   // m/s
   double deviation_max = 3.0;         // m
+  double end_timeout_s = 2.0;
   double cooldown_s = 3.0;
 };
 
@@ -29,18 +32,20 @@ struct ReplanInputs {
   double applied_speed = 0.0;  // m/s after avoidance
   double desired_speed = 0.0;  // m/s from the law (before avoidance)
   double deviation = 0.0;      // m
+  bool at_end_not_arrived = false;
 };
 
 class ReplanMonitor {
  public:
   explicit ReplanMonitor(const ReplanOptions& o = {}) : opt_(o) {}
-  void reset() { blocked_for_ = 0.0; cooldown_ = 0.0; }
+  void reset() { blocked_for_ = 0.0; end_for_ = 0.0; cooldown_ = 0.0; }
   ReplanReason update(const ReplanInputs& in, double dt);
   double blockedFor() const { return blocked_for_; }
 
  private:
   ReplanOptions opt_;
   double blocked_for_ = 0.0;
+  double end_for_ = 0.0;
   double cooldown_ = 0.0;
 };
 

@@ -10,3 +10,21 @@ target_link_libraries(bisnav_scenario PUBLIC bisnav_simconfig bisnav_sim nlohman
 # Grid map files (issue 5, planner engineer): ROS map_server PGM+YAML, Moving AI .map, TPCAP cases.
 add_library(bisnav_grid_io STATIC grid_io.cpp)
 target_link_libraries(bisnav_grid_io PUBLIC bisnav_config PRIVATE opencv_core opencv_imgproc opencv_imgcodecs bisnav_warnings)
+# Execution pipeline (issue 6): localisation -> perception -> selector -> law -> avoidance -> limiter.
+add_library(bisnav_mission_runner STATIC mission_runner.cpp)
+target_link_libraries(bisnav_mission_runner PUBLIC bisnav_control bisnav_avoidance bisnav_perception bisnav_kinematics PRIVATE bisnav_warnings)
+# Map building (issue 4): map files + map directory, landmark log v1 + replay, mapping driver.
+add_library(bisnav_maps STATIC map_store.cpp landmark_log.cpp)
+target_link_libraries(bisnav_maps PUBLIC bisnav_slam bisnav_mapping nlohmann_json::nlohmann_json
+  PRIVATE bisnav_grid_io PkgConfig::SODIUM bisnav_warnings)
+# bisnavd (issue 7): server config, composition root (threads, sim backend, ApiBackend), executable.
+add_library(bisnav_server_config STATIC server_config.cpp)
+target_link_libraries(bisnav_server_config PUBLIC bisnav_config PRIVATE bisnav_warnings)
+add_library(bisnav_app STATIC app.cpp)
+target_link_libraries(bisnav_app
+  PUBLIC bisnav_server_config
+  PRIVATE bisnav_http bisnav_ws bisnav_mission bisnav_simconfig bisnav_sim bisnav_maps bisnav_mapping
+          bisnav_distance_field bisnav_planning bisnav_mission_runner spdlog::spdlog bisnav_warnings)
+add_executable(bisnavd bisnavd_main.cpp)
+target_link_libraries(bisnavd PRIVATE bisnav_app bisnav_server_config spdlog::spdlog bisnav_warnings)
+install(TARGETS bisnavd RUNTIME DESTINATION bin)

@@ -129,3 +129,24 @@ TEST(BayesianAvoidance, NSectorsGeneralise) {
 
 }  // namespace
 }  // namespace bisnav
+
+namespace bisnav {
+namespace {
+
+TEST(BayesianAvoidance, RefinementStaysWithinHalfACellAndRecoversTheFreeCommand) {
+  AvoidanceOptions o;
+  o.refine = true;
+  BayesianAvoidance fine(o);
+  BayesianAvoidance coarse;
+  std::array<double, 8> d{10, 10, 10, 10, 10, 10, 10, 10};
+  const auto r = fine.fuse(1.234, 0.0123, d);
+  EXPECT_NEAR(r.v, 1.234, 2e-3);
+  EXPECT_NEAR(r.phi, 0.0123, 5e-4);
+  d[4] = 3.0;
+  const auto a = fine.fuse(1.5, 0.0, d), b = coarse.fuse(1.5, 0.0, d);
+  EXPECT_LE(std::fabs(a.v - b.v), 0.0125 / 2 + 1e-12);
+  EXPECT_LE(std::fabs(a.phi - b.phi), 0.005 / 2 + 1e-12);
+}
+
+}  // namespace
+}  // namespace bisnav

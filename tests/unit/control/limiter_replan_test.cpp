@@ -114,6 +114,11 @@ TEST(ReplanMonitor, FrozenAndDeviation) {
   ReplanMonitor m2;
   EXPECT_EQ(m2.update({0.0, 0.5, 1.0, 3.5}, 0.05), ReplanReason::kDeviation);
   EXPECT_EQ(replanReasonName(ReplanReason::kBlocked), "blocked");
+  ReplanMonitor m3;
+  int fired = -1;
+  for (int n = 0; n < 100 && fired < 0; ++n)
+    if (m3.update({0.0, 0.0, 0.0, 1.5, true}, 0.05) == ReplanReason::kEndNotReached) fired = n;
+  EXPECT_NEAR(fired, 40, 1);
 }
 
 }  // namespace

@@ -1,0 +1,236 @@
+#include "server/runtime/mission_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <utility>
+
+#include "navigation/core/angle.hpp"
+
+namespace bisnav {
+namespace {
+
+double steadyNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The avoidance grid spans the vehicle's command range with the verified resolution (tech-notes §3:
+// 0.0125 m/s, 0.005 rad).
+AvoidanceOptions avoidanceFor(AvoidanceOptions o, const CommandLimitTable& t, const SectorOptions& s) {
+  o.sectors = s.sectors;
+  o.fov_min = s.fov_min;
+  o.fov_max = s.fov_max;
+  o.v_min = -t.v_reverse_max;
+  o.v_max = t.v_max;
+  o.phi_max = t.phi_max;
+  o.grid_v = static_cast<int>(std::lround((o.v_max - o.v_min) / 0.0125)) + 1;
+  o.grid_phi = static_cast<int>(std::lround(2.0 * o.phi_max / 0.005)) + 1;
+  return o;
+}
+
+}  // namespace
+
+const char* stopReasonName(StopReason r) {
+  switch (r) {
+    case StopReason::kNone: return "none";
+    case StopReason::kNoTrajectory: return "no_trajectory";
+    case StopReason::kStaleOdometry: return "stale_odometry";
+    case StopReason::kStaleScan: return "stale_scan";
+    case StopReason::kArrived: return "arrived";
+    case StopReason::kInvalidState: return "invalid_state";
+    case StopReason::kOperator: return "operator";
+  }
+  return "?";
+}
+
+MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::unique_ptr<Localiser> localiser,
+                             const MissionRunnerOptions& options, const Clock& clock, PlannerCallback planner)
+    : model_(std::move(model)),
+      localiser_(std::move(localiser)),
+      opt_(options),
+      clock_(clock),
+      planner_(std::move(planner)),
+      law_(model_, options.flat_law),
+      ttb_([&] {
+        TtbOptions t = options.ttb;
+        t.phi_max = options.limits.phi_max;
+        return t;
+      }()),
+      selector_(options.selector),
+      avoidance_(avoidanceFor(options.avoidance, options.limits, options.sectors)),
+      tracker_(options.tracker),
+      monitor_(options.replan),
+      limiter_(options.limits),
+      grid_(avoidance_.makeDisplayGrid()) {
+  if (grid_.values.size() > static_cast<std::size_t>(TickTelemetry::kMaxGrid)) {
+    AvoidanceOptions o = avoidance_.options();
+    o.display_v = 26;
+    o.display_phi = 17;
+    grid_ = BayesianAvoidance(o).makeDisplayGrid();
+  }
+  sectors_.count = std::clamp(opt_.sectors.sectors, 1, SectorDistances::kMaxSectors);
+  std::fill(sectors_.d.begin(), sectors_.d.end(), opt_.sectors.max_distance);
+  sectors_raw_ = sectors_;
+  want_distribution_.store(opt_.publish_distribution);
+}
+
+void MissionRunner::offerTrajectory(std::shared_ptr<const Trajectory> trajectory) {
+  std::lock_guard<std::mutex> lock(slot_mutex_);
+  offered_ = std::move(trajectory);
+}
+
+TickTelemetry MissionRunner::latestTelemetry() const {
+  std::lock_guard<std::mutex> lock(tel_mutex_);
+  return published_;
+}
+
+Command MissionRunner::stopCommand(StopReason r, double dt) {
+  tel_.stop = r;
+  const LimitedCommand lc = limiter_.apply(Command::stop(limiter_.last().phi), dt);
+  tel_.desired = Command::stop(limiter_.last().phi);
+  tel_.avoided = tel_.desired;
+  tel_.applied = lc.command;
+  tel_.limiter_flags = lc.flags;
+  return lc.command;
+}
+
+Command MissionRunner::tick(double dt, const OdometrySample& odo, const OdometryPose& odo_pose, const LaserScan* scan) {
+  const double t0 = steadyNow();
+  const double now = clock_.now();
+  tel_.tick = ++tick_count_;
+  tel_.t = now;
+  tel_.stop = StopReason::kNone;
+  tel_.replan = ReplanReason::kNone;
+  tel_.has_distribution = false;
+
+  // 1. Hand-over of a new plan (a pointer swap; the old trajectory is released here).
+  bool new_plan = false;
+  {
+    std::lock_guard<std::mutex> lock(slot_mutex_);
+    if (offered_) {
+      trajectory_ = std::move(offered_);
+      offered_.reset();
+      new_plan = true;
+    }
+  }
+  // 2. Localisation and the measured state.
+  const Pose2 pose = localiser_->update(odo, odo_pose, scan);
+  VehicleState est;
+  est.x = pose.x;
+  est.y = pose.y;
+  est.theta = pose.theta;
+  est.phi = odo.phi;
+  // v_R = v_F cos(phi) / cos(f(phi))  (tech-notes §2.2)  ->  v_F = v_R cos f / cos phi.
+  est.v = odo.vRear() * std::cos(model_->rearSteer(odo.phi)) / std::cos(odo.phi);
+  tel_.pose = pose;
+  tel_.phi = est.phi;
+  tel_.v = est.v;
+  if (first_tick_) {
+    limiter_.reset(est.v, est.phi);
+    first_tick_ = false;
+    last_scan_t_ = now;  // the scan clock starts with the mission
+  }
+  // 3. Perception.
+  if (scan) {
+    last_scan_t_ = scan->stamp;
+    computeSectorDistances(*scan, opt_.sectors, sectors_raw_);
+    tracker_.update(*scan, pose);
+    sectors_ = sectors_raw_;
+    prediction_ = tracker_.shortenSectors(sectors_, opt_.sectors, pose, scan->vehicle_from_laser);
+  }
+  tel_.sector_count = sectors_.count;
+  std::copy(sectors_.d.begin(), sectors_.d.end(), tel_.sectors.begin());
+  std::copy(sectors_raw_.d.begin(), sectors_raw_.d.end(), tel_.sectors_raw.begin());
+  tel_.moving_tracks = prediction_.moving_tracks;
+  tel_.min_ttc_s = prediction_.min_ttc_s;
+
+  Command out;
+  auto finish = [&](Command c) {
+    tel_.replans = replans_;
+    tel_.arrived = arrived_;
+    tel_.trajectory_id = trajectory_ ? trajectory_->id : 0;
+    tel_.tick_us = (steadyNow() - t0) * 1e6;
+    {
+      std::lock_guard<std::mutex> lock(tel_mutex_);
+      published_ = tel_;
+    }
+    return c;
+  };
+  // 4. Freshness and preconditions.
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta) || !std::isfinite(est.v))
+    return finish(stopCommand(StopReason::kInvalidState, dt));
+  if (now - odo.stamp > opt_.odometry_max_age_s) return finish(stopCommand(StopReason::kStaleOdometry, dt));
+  if (now - last_scan_t_ > opt_.scan_max_age_s) return finish(stopCommand(StopReason::kStaleScan, dt));
+  if (!trajectory_ || trajectory_->empty()) return finish(stopCommand(StopReason::kNoTrajectory, dt));
+  if (new_plan) {
+    selector_.start(0.0);
+    monitor_.reset();
+    replan_pending_ = false;
+  }
+  // 5. Arrival: R within the tolerances of the goal at the end of the plan.
+  const double to_goal = std::hypot(pose.x - opt_.goal.x, pose.y - opt_.goal.y);
+  if (arrived_ || (to_goal < opt_.goal_position_tol_m &&
+                   std::fabs(angleDiff(pose.theta, opt_.goal.theta)) < opt_.goal_heading_tol_rad &&
+                   selector_.tau() >= trajectory_->duration() - 1e-9)) {
+    arrived_ = true;
+    return finish(stopCommand(StopReason::kArrived, dt));
+  }
+  // 6. Selector and law.
+  const SelectorOutput sel = selector_.update(*model_, *trajectory_, est, dt);
+  if (sel.reinit_flat) law_.reset(est);
+  Command desired;
+  if (sel.mode == ControlMode::kFlat) {
+    desired = law_.update(est, FlatReference::fromSample(sel.reference), dt).command;
+  } else {
+    desired = ttb_.compute(*model_, est, sel.reference).command;
+  }
+  // 7. Avoidance (sequential fusion: the law's command is the desired command).
+  Command avoided = desired;
+  if (opt_.use_avoidance) {
+    const AvoidanceResult r = avoidance_.fuse(desired.v, desired.phi, sectors_.view());
+    avoided = {r.v, r.phi};
+    if (want_distribution_.load(std::memory_order_relaxed)) {
+      avoidance_.fusedGrid(grid_);
+      tel_.has_distribution = true;
+      tel_.dist_v = grid_.v_cells;
+      tel_.dist_phi = grid_.phi_cells;
+      std::copy(grid_.values.begin(), grid_.values.end(), tel_.distribution.begin());
+    }
+  }
+  // 8. Limiter.
+  const LimitedCommand lc = limiter_.apply(avoided, dt);
+  out = lc.command;
+  if (sel.mode == ControlMode::kFlat) law_.notifyApplied(out, desired);
+  // 9. Replanning triggers.
+  const bool at_end = sel.tau >= trajectory_->duration() - 1e-9;
+  const ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end}, dt);
+  if (rr != ReplanReason::kNone && !replan_pending_ && planner_) {
+    ReplanRequest req;
+    req.sequence = ++replans_;
+    req.from = est;
+    req.from.v = 0.0;
+    req.goal = opt_.goal;
+    req.reason = rr;
+    req.t = now;
+    replan_pending_ = true;
+    tel_.replan = rr;
+    planner_(req);
+  }
+  // 10. Telemetry.
+  tel_.mode = sel.mode;
+  tel_.last_switch = sel.last_reason;
+  tel_.last_switch_t = sel.last_switch_t;
+  tel_.tau = sel.tau;
+  tel_.tau_rate = sel.tau_rate;
+  tel_.nominal = sel.reference.y;
+  tel_.flat_point = model_->flatPoint(est);
+  tel_.errors = sel.errors;
+  tel_.dist = sel.dist;
+  tel_.desired = desired;
+  tel_.avoided = avoided;
+  tel_.applied = out;
+  tel_.limiter_flags = lc.flags;
+  return finish(out);
+}
+
+}  // namespace bisnav

@@ -1,0 +1,190 @@
+#pragma once
+// The per-tick execution pipeline the onboard server runs (architecture.md "One control tick"; issue 6
+// item 6): localisation -> perception (sectors + moving-obstacle tracks) -> selector (flat / ttb /
+// frozen, time control) -> law (FlatControlLaw or TrajectoryTrackingBehaviour) -> avoidance (Bayesian
+// fusion; the law's command is the desired command) -> limiter (const table) -> command.
+//
+// Timing: the runner reads time from the injected Clock only (tick duration, staleness).
+// Stale inputs: odometry older than odometry_max_age_s, or no scan for scan_max_age_s -> the stop
+// command (through the limiter, braking) and the reason in the telemetry.
+// Replanning: when the ReplanMonitor fires, the runner calls the planner callback ONCE with a
+// ReplanRequest and keeps driving (the callback must not block: post the request to a worker). The
+// worker hands the new trajectory back with offerTrajectory() from any thread; the next tick picks it
+// up (a pointer swap under a short mutex), restarts the selector at tau = 0 and re-initialises the
+// flat law from the measured state, so the switch-over is smooth (the limiter bounds the rest).
+// Telemetry: an immutable fixed-size snapshot per tick (latestTelemetry() returns a copy).
+//
+// Memory: every buffer is allocated in the constructor and start(); tick() does NOT allocate (checked
+// by tests/unit/control/mission_runner_alloc_test.cpp with a counting global operator new) as long as
+// the Localiser does not (OdometryLocaliser does not; a SLAM localiser allocates per scan - see
+// docs/execution.md) and the planner callback does not.
+// Thread-safety: tick() from one control thread; offerTrajectory()/latestTelemetry() from any thread.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+
+#include "navigation/avoidance/bayesian_avoidance.hpp"
+#include "navigation/control/command_limiter.hpp"
+#include "navigation/control/control_law_selector.hpp"
+#include "navigation/control/flat_control_law.hpp"
+#include "navigation/control/replan_monitor.hpp"
+#include "navigation/control/trajectory_tracking_behaviour.hpp"
+#include "navigation/core/clock.hpp"
+#include "navigation/core/command.hpp"
+#include "navigation/core/laser_scan.hpp"
+#include "navigation/core/odometry.hpp"
+#include "navigation/core/trajectory.hpp"
+#include "navigation/perception/sectors.hpp"
+#include "navigation/perception/tracks.hpp"
+
+namespace bisnav {
+
+// Where the car is (map frame, pose of R). update() is called once per tick.
+class Localiser {
+ public:
+  virtual ~Localiser() = default;
+  virtual const char* name() const = 0;
+  // odometry_pose: dead-reckoned pose in the odometry frame; scan: non-null when a new scan arrived.
+  virtual Pose2 update(const OdometrySample& odometry, const OdometryPose& odometry_pose, const LaserScan* scan) = 0;
+};
+
+// Dead reckoning only: map_from_vehicle = map_from_odom * odom_from_vehicle with map_from_odom fixed
+// at start (the start pose in the map). No drift correction. Named so: "odometry".
+class OdometryLocaliser final : public Localiser {
+ public:
+  explicit OdometryLocaliser(const Pose2& map_from_odom) : map_from_odom_(map_from_odom) {}
+  const char* name() const override { return "odometry"; }
+  Pose2 update(const OdometrySample&, const OdometryPose& p, const LaserScan*) override {
+    return map_from_odom_ * p.odom_from_vehicle;
+  }
+
+ private:
+  Pose2 map_from_odom_;
+};
+
+enum class StopReason : std::uint8_t { kNone, kNoTrajectory, kStaleOdometry, kStaleScan, kArrived, kInvalidState, kOperator };
+const char* stopReasonName(StopReason r);
+
+struct MissionRunnerOptions {
+  double odometry_max_age_s = 0.2;
+  double scan_max_age_s = 0.5;
+  Pose2 goal;                          // R pose, map frame
+  double goal_position_tol_m = 0.3;
+  double goal_heading_tol_rad = 0.2;
+  double arrive_speed = 0.05;          // m/s, |v| below which the car counts as stopped at the goal
+  bool use_avoidance = true;
+  bool publish_distribution = false;   // fill TickTelemetry::distribution every tick
+  SectorOptions sectors;
+  AvoidanceOptions avoidance;
+  TrackerOptions tracker;
+  SelectorOptions selector;
+  FlatLawOptions flat_law;
+  TtbOptions ttb;
+  ReplanOptions replan;
+  CommandLimitTable limits;
+};
+
+struct ReplanRequest {
+  std::uint64_t sequence = 0;
+  VehicleState from;       // the current estimated state
+  Pose2 goal;
+  ReplanReason reason = ReplanReason::kNone;
+  double t = 0.0;          // s, clock time of the request
+};
+using PlannerCallback = std::function<void(const ReplanRequest&)>;
+
+struct TickTelemetry {
+  static constexpr int kMaxSectors = SectorDistances::kMaxSectors;
+  static constexpr int kMaxGrid = 26 * 17;
+  std::uint64_t tick = 0;
+  double t = 0.0;                         // s, clock
+  Pose2 pose;                             // R, map frame (estimate)
+  double phi = 0.0, v = 0.0;              // measured
+  ControlMode mode = ControlMode::kFlat;
+  SwitchReason last_switch = SwitchReason::kNone;
+  double last_switch_t = 0.0;
+  double tau = 0.0, tau_rate = 1.0;
+  Vec2 nominal = Vec2::Zero();            // H*(tau)
+  Vec2 flat_point = Vec2::Zero();         // H of the estimate
+  TtbErrors errors;
+  double dist = 0.0;
+  Command desired;                        // from the law
+  Command avoided;                        // after the avoidance
+  Command applied;                        // after the limiter
+  std::uint8_t limiter_flags = 0;
+  int sector_count = 0;
+  std::array<double, kMaxSectors> sectors{};          // m, effective (after prediction)
+  std::array<double, kMaxSectors> sectors_raw{};      // m, from the scan
+  int moving_tracks = 0;
+  double min_ttc_s = 1e9;
+  bool has_distribution = false;
+  int dist_v = 0, dist_phi = 0;
+  std::array<float, kMaxGrid> distribution{};
+  StopReason stop = StopReason::kNone;
+  ReplanReason replan = ReplanReason::kNone;          // fired this tick
+  std::uint64_t replans = 0;
+  std::uint64_t trajectory_id = 0;
+  bool arrived = false;
+  double tick_us = 0.0;                   // duration of this tick (Clock)
+};
+
+class MissionRunner {
+ public:
+  MissionRunner(std::shared_ptr<const VehicleModel> model, std::unique_ptr<Localiser> localiser,
+                const MissionRunnerOptions& options, const Clock& clock, PlannerCallback planner = {});
+
+  // Hand a trajectory to the runner (from any thread). The first one starts the execution.
+  void offerTrajectory(std::shared_ptr<const Trajectory> trajectory);
+  // One control tick. dt: control period (s). Returns the command to send.
+  Command tick(double dt, const OdometrySample& odometry, const OdometryPose& odometry_pose, const LaserScan* scan);
+
+  TickTelemetry latestTelemetry() const;
+  const TickTelemetry& lastTelemetry() const { return tel_; }  // control thread only
+  bool arrived() const { return arrived_; }
+  void requestDistribution(bool on) { want_distribution_.store(on, std::memory_order_relaxed); }
+  void setPrediction(bool on) { tracker_.setPredict(on); }
+  const MissionRunnerOptions& options() const { return opt_; }
+  std::uint64_t replans() const { return replans_; }
+  bool replanPending() const { return replan_pending_; }
+
+ private:
+  Command stopCommand(StopReason r, double dt);
+
+  std::shared_ptr<const VehicleModel> model_;
+  std::unique_ptr<Localiser> localiser_;
+  MissionRunnerOptions opt_;
+  const Clock& clock_;
+  PlannerCallback planner_;
+
+  FlatControlLaw law_;
+  TrajectoryTrackingBehaviour ttb_;
+  ControlLawSelector selector_;
+  BayesianAvoidance avoidance_;
+  MovingObstacleTracker tracker_;
+  ReplanMonitor monitor_;
+  CommandLimiter limiter_;
+  DistributionGrid grid_;
+
+  mutable std::mutex slot_mutex_;
+  std::shared_ptr<const Trajectory> offered_;      // guarded by slot_mutex_
+  std::shared_ptr<const Trajectory> trajectory_;   // control thread
+  mutable std::mutex tel_mutex_;
+  TickTelemetry published_;                         // guarded by tel_mutex_
+  TickTelemetry tel_;
+
+  SectorDistances sectors_;
+  SectorDistances sectors_raw_;
+  PredictionSummary prediction_;
+  double last_scan_t_ = -1e9;
+  bool first_tick_ = true;
+  bool arrived_ = false;
+  bool replan_pending_ = false;
+  std::uint64_t replans_ = 0;
+  std::uint64_t tick_count_ = 0;
+  std::atomic<bool> want_distribution_{false};
+};
+
+}  // namespace bisnav

@@ -1,0 +1,243 @@
+// The mission runner's tick pipeline on the kinematic model (no simulator): tracking to the goal,
+// stale inputs -> stop with a reason, avoidance stop in front of an obstacle, replan request and a
+// jerk-free hand-over, and ZERO heap allocations in the tick after start-up (counting operator new).
+#include "server/runtime/mission_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+
+#include "tests/unit/control/control_test_util.hpp"
+
+// ---- counting allocator (whole test binary) ----
+// GCC 12 flags free() in a replaced operator delete as mismatched once inlined into std::allocator: a
+// false positive for a replacement pair that uses malloc/free consistently.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<bool> g_count{false};
+std::atomic<long> g_allocs{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  if (g_count.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace bisnav {
+namespace {
+
+// Perfect odometry of a kinematic car, and a laser seeing an optional disc obstacle (map frame).
+struct Rig {
+  std::shared_ptr<const VehicleModel> m = test::model(-1.0, 0.35);
+  VehicleState truth;
+  ManualClock clock;
+  OdometrySample odo;
+  OdometryPose odo_pose;
+  LaserScan scan;
+  Vec2 obstacle = Vec2(1e6, 1e6);
+  double wall_x = 1e6;  // a wall across the lane at x = wall_x (map frame)
+
+  Rig() {
+    scan.angle_min = -M_PI / 2;
+    scan.angle_increment = M_PI / 360;
+    scan.ranges.assign(361, std::nanf(""));
+    scan.vehicle_from_laser = m->params().vehicle_from_laser;
+  }
+  void sense(double t) {
+    odo.stamp = t;
+    odo.phi = truth.phi;
+    odo.v_rear_left = odo.v_rear_right = truth.v * std::cos(truth.phi) / std::cos(m->rearSteer(truth.phi));
+    odo_pose.stamp = t;
+    odo_pose.odom_from_vehicle = truth.pose();
+    scan.stamp = t;
+    const Pose2 map_from_laser = truth.pose() * scan.vehicle_from_laser;
+    const Vec2 p = map_from_laser.inverse() * obstacle;
+    for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+      const double a = scan.angle(i);
+      const Vec2 u(std::cos(a), std::sin(a));
+      const double b = u.dot(p), c = p.squaredNorm() - 0.09;
+      const double disc = b * b - c;
+      scan.ranges[i] = (disc >= 0 && b > 0) ? static_cast<float>(b - std::sqrt(disc)) : std::nanf("");
+      const double ca = std::cos(map_from_laser.theta + a);
+      if (ca > 1e-6) {
+        const double r = (wall_x - map_from_laser.x) / ca;
+        if (r > 0 && r < 50 && !(scan.ranges[i] < r)) scan.ranges[i] = static_cast<float>(r);
+      }
+    }
+  }
+  // Actuation: steering servo at the command's rate (the limiter already bounds it), speed as commanded.
+  void act(const Command& c, double dt) {
+    const double phi_dot = (c.phi - truth.phi) / dt;
+    truth.v = c.v;
+    truth = m->step(truth, c.v, phi_dot, dt);
+    truth.v = c.v;
+  }
+};
+
+Trajectory straightPlan(const VehicleModel& m, double length, double v) {
+  // Smooth start and stop: s(t) = length * alpha(t / T), alpha = 10u^3 - 15u^4 + 6u^5 (tech-notes §6.3).
+  const double T = 1.875 * length / v;
+  auto a0 = [](double u) { return u * u * u * (10 - 15 * u + 6 * u * u); };
+  auto a1 = [](double u) { return 30 * u * u * (1 - u) * (1 - u); };
+  auto a2 = [](double u) { return 60 * u * (1 - u) * (1 - 2 * u); };
+  auto a3 = [](double u) { return 60 * (1 - 6 * u + 6 * u * u); };
+  test::FlatLaw law{[=](double t) { return Vec2(length * a0(std::clamp(t / T, 0.0, 1.0)), 0.0); },
+                    [=](double t) { return Vec2(length / T * a1(std::clamp(t / T, 0.0, 1.0)), 0.0); },
+                    [=](double t) { return Vec2(length / (T * T) * a2(std::clamp(t / T, 0.0, 1.0)), 0.0); },
+                    [=](double t) { return Vec2(length / (T * T * T) * a3(std::clamp(t / T, 0.0, 1.0)), 0.0); }, 1};
+  auto tr = test::sampleTrajectory(m, law, T, 0.05);
+  for (auto& s : tr.samples) s.state.theta = 0.0;
+  tr.id = 7;
+  return tr;
+}
+
+MissionRunnerOptions optionsTo(double x) {
+  MissionRunnerOptions o;
+  o.goal = Pose2{x - 0.6, 0.0, 0.0};  // R is L/2 behind H
+  o.limits.phi_max = 0.35;
+  return o;
+}
+
+TEST(MissionRunner, TracksAStraightPlanToTheGoalInFlatMode) {
+  Rig rig;
+  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.05), 0.0, 0.0, 0.0);
+  const double dt = 0.05;
+  MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), optionsTo(20.0), rig.clock);
+  runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 20.0, 1.5)));
+  int flat = 0, n = 0;
+  double max_lat = 0.0;
+  for (; n < 1200 && !runner.arrived(); ++n) {
+    rig.clock.set(n * dt);
+    rig.sense(n * dt);
+    const Command c = runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan);
+    const auto& tel = runner.lastTelemetry();
+    flat += tel.mode == ControlMode::kFlat ? 1 : 0;
+    if (n > 100) max_lat = std::max(max_lat, std::fabs(tel.errors.dy));
+    rig.act(c, dt);
+  }
+  EXPECT_TRUE(runner.arrived());
+  EXPECT_EQ(runner.lastTelemetry().stop, StopReason::kArrived);
+  EXPECT_GT(flat, 0.95 * n);
+  EXPECT_LT(max_lat, 0.05);
+}
+
+TEST(MissionRunner, StaleInputsAndNoPlanStopWithAReason) {
+  Rig rig;
+  const double dt = 0.05;
+  MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), optionsTo(20.0), rig.clock);
+  rig.sense(0.0);
+  runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan);
+  EXPECT_EQ(runner.lastTelemetry().stop, StopReason::kNoTrajectory);
+  runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 20.0, 1.5)));
+  rig.clock.set(1.0);  // odometry from t = 0 is 1 s old
+  EXPECT_EQ(runner.tick(dt, rig.odo, rig.odo_pose, nullptr).v, 0.0);
+  EXPECT_EQ(runner.lastTelemetry().stop, StopReason::kStaleOdometry);
+  rig.odo.stamp = 1.0;  // fresh odometry, but the last scan is 1 s old
+  runner.tick(dt, rig.odo, rig.odo_pose, nullptr);
+  EXPECT_EQ(runner.lastTelemetry().stop, StopReason::kStaleScan);
+  EXPECT_STREQ(stopReasonName(StopReason::kStaleScan), "stale_scan");
+}
+
+TEST(MissionRunner, StopsBeforeAnObstacleAndRequestsAReplanWithoutBlocking) {
+  Rig rig;
+  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.0), 0.0, 0.0, 0.0);
+  rig.wall_x = 12.0;  // the lane is blocked
+  const double dt = 0.05;
+  int requests = 0;
+  ReplanRequest last;
+  auto opt = optionsTo(25.0);
+  MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock,
+                       [&](const ReplanRequest& r) { ++requests; last = r; });
+  runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 25.0, 1.5)));
+  double min_gap = 1e9;
+  int n_req = 1200;
+  for (int n = 0; n < n_req; ++n) {
+    if (requests > 0 && n_req == 1200) n_req = n + 20;  // a few ticks after the request: still driving
+    rig.clock.set(n * dt);
+    rig.sense(n * dt);
+    const Command c = runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan);
+    rig.act(c, dt);
+    const Vec2 front = rig.truth.pose() * Vec2(1.55, 0.0);
+    min_gap = std::min(min_gap, rig.wall_x - front.x());
+    if (std::getenv("BISNAV_DEBUG") && n % 5 == 0 && n > 250 && n < 360) {
+      const auto& t = runner.lastTelemetry();
+      std::printf("t=%.1f x=%.2f y=%.2f th=%.2f phi=%.2f dphi=%.2f aphi=%.2f dy=%.2f v=%.2f mode=%d des=%.2f av=%.2f tau=%.2f frz=%d d3=%.2f d4=%.2f\n", n * dt, rig.truth.x,
+                  rig.truth.y, rig.truth.theta, rig.truth.phi, t.desired.phi, t.avoided.phi, t.errors.dy, rig.truth.v, static_cast<int>(t.mode), t.desired.v, t.avoided.v, t.tau, t.mode == ControlMode::kFrozen,
+                  t.sectors[3], t.sectors[4]);
+    }
+  }
+  EXPECT_GT(min_gap, 0.2);            // never touched the obstacle
+  EXPECT_EQ(requests, 1);             // one request; pending until a plan comes back
+  EXPECT_TRUE(runner.replanPending());
+  EXPECT_NE(last.reason, ReplanReason::kNone);
+  EXPECT_GT(last.sequence, 0u);
+  // Hand-over: a new plan (here: the obstacle removed, the same line from the current position).
+  rig.wall_x = 1e6;
+  const Vec2 h = rig.m->flatPoint(rig.truth);
+  auto plan = straightPlan(*rig.m, 25.0 - h.x(), 1.5);
+  for (auto& s : plan.samples) {
+    s.y.x() += h.x();
+    s.state.x += h.x();
+  }
+  plan.id = 8;
+  runner.offerTrajectory(std::make_shared<Trajectory>(plan));
+  double prev_v = rig.truth.v, prev_a = 0.0, max_j = 0.0;
+  for (int n = n_req; n < n_req + 300; ++n) {
+    rig.clock.set(n * dt);
+    rig.sense(n * dt);
+    const Command c = runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan);
+    const double a = (c.v - prev_v) / dt;
+    max_j = std::max(max_j, std::fabs(a - prev_a) / dt);
+    prev_a = a;
+    prev_v = c.v;
+    rig.act(c, dt);
+  }
+  EXPECT_FALSE(runner.replanPending());
+  EXPECT_EQ(runner.lastTelemetry().trajectory_id, 8u);
+  EXPECT_LE(max_j, runner.options().limits.j_brake_max + 1e-6);
+}
+
+TEST(MissionRunner, NoHeapAllocationInTheTickAfterStartUp) {
+  Rig rig;
+  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.1), 0.0, 0.0, 0.0);
+  rig.obstacle = Vec2(8.0, 1.2);
+  const double dt = 0.05;
+  int requests = 0;
+  auto opt = optionsTo(30.0);
+  opt.replan.blocked_timeout_s = 0.5;  // make the replan path run too
+  MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock,
+                       [&](const ReplanRequest&) { ++requests; });
+  runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 30.0, 1.5)));
+  runner.requestDistribution(true);
+  for (int n = 0; n < 40; ++n) {  // start-up
+    rig.clock.set(n * dt);
+    rig.sense(n * dt);
+    rig.act(runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan), dt);
+  }
+  g_allocs = 0;
+  for (int n = 40; n < 600; ++n) {
+    rig.clock.set(n * dt);
+    rig.sense(n * dt);  // outside the counted region below
+    g_count = true;
+    const Command c = runner.tick(dt, rig.odo, rig.odo_pose, (n % 2) ? &rig.scan : nullptr);
+    const TickTelemetry tel = runner.latestTelemetry();
+    g_count = false;
+    ASSERT_TRUE(std::isfinite(tel.applied.v));
+    rig.act(c, dt);
+  }
+  EXPECT_EQ(g_allocs.load(), 0);
+  EXPECT_TRUE(runner.lastTelemetry().has_distribution);
+  EXPECT_GT(runner.lastTelemetry().tick, 500u);
+}
+
+}  // namespace
+}  // namespace bisnav
