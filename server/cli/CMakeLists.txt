@@ -3,6 +3,7 @@ add_executable(bisnav
   main.cpp
   args.cpp
   cmd_kinematics.cpp
+  cmd_avoid.cpp
   cmd_sim.cpp
   cmd_plan.cpp
 )
@@ -10,3 +11,4 @@ target_link_libraries(bisnav PRIVATE bisnav_kinematics bisnav_config nlohmann_js
 install(TARGETS bisnav RUNTIME DESTINATION bin)
 target_link_libraries(bisnav PRIVATE bisnav_scenario)
 target_link_libraries(bisnav PRIVATE bisnav_planning bisnav_grid_io bisnav_distance_field)
+target_link_libraries(bisnav PRIVATE bisnav_avoidance)

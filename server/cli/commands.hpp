@@ -4,6 +4,7 @@
 namespace bisnav::cli {
 
 int cmdKinematics(int argc, char** argv);
+int cmdAvoid(int argc, char** argv);
 int cmdSim(int argc, char** argv);
 int cmdPlan(int argc, char** argv);
 
