@@ -58,7 +58,11 @@ void SocialForceCrowd::newGoal(Agent& a, const World& world, const CarView* car)
       return;
     }
   }
-  a.goal = freePoint(world);
+  // An ordinary goal: a free point in straight-line view (agents do not plan around walls).
+  for (int tries = 0; tries < 20; ++tries) {
+    a.goal = freePoint(world);
+    if (!world.segmentBlocked(a.p.position, a.goal, cfg_.radius)) return;
+  }
 }
 
 void SocialForceCrowd::step(double /*t*/, double dt, const World& world, const CarView& car,

@@ -2,8 +2,8 @@
 // Simulated pedestrians with the social force model (Helbing & Molnár 1995; Helbing, Farkas &
 // Vicsek 2000): m dv/dt = m (v0 e - v) / tau + sum_j A exp((r_ij - d_ij) / B) n_ij
 //                        + sum_walls A_w exp((r_i - d_iW) / B_w) n_iW + car term.
-// Agents walk between goals drawn uniformly in a region (free points only) and pick a new goal
-// on arrival. The car repels like a wall (its footprint polygon) unless the agent is aggressive.
+// Agents walk between goals drawn uniformly in a region (free points in straight-line view when
+// one is found) and pick a new goal on arrival. The car repels like a wall (its footprint polygon) unless the agent is aggressive.
 // Aggressive agents ("crossers") ignore the car and pick goals that cross in front of it: a point
 // beyond the car's path, some metres ahead of the car, on the far side, whenever the car is within
 // cross_trigger metres when they pick a goal; after a crossing the next goal is an ordinary one.

@@ -8,3 +8,6 @@ function(bisnav_add_bench name)
   add_test(NAME ${name}_smoke COMMAND ${name} --benchmark_min_time=0.01 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(${name}_smoke PROPERTIES LABELS bench TIMEOUT 300)
 endfunction()
+
+bisnav_add_bench(bench_kinematics SOURCES bench_kinematics.cpp LIBS bisnav_kinematics)
+bisnav_add_bench(bench_sim SOURCES bench_sim.cpp LIBS bisnav_simconfig bisnav_sim)

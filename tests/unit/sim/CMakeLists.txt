@@ -1,1 +1,6 @@
-# unit tests of sim
+# unit tests of sim (drivers/sim + its config loaders)
+bisnav_add_test(sim_world_laser_test SOURCES world_laser_test.cpp LIBS bisnav_sim)
+bisnav_add_test(sim_vehicle_odometry_test SOURCES vehicle_odometry_test.cpp LIBS bisnav_sim)
+bisnav_add_test(sim_replay_test SOURCES replay_test.cpp LIBS bisnav_sim)
+bisnav_add_test(sim_social_collision_test SOURCES social_collision_test.cpp LIBS bisnav_sim)
+bisnav_add_test(sim_config_test SOURCES config_test.cpp LIBS bisnav_scenario)
