@@ -6,9 +6,11 @@ add_executable(bisnav
   cmd_avoid.cpp
   cmd_sim.cpp
   cmd_plan.cpp
+  cmd_slam.cpp
 )
 target_link_libraries(bisnav PRIVATE bisnav_kinematics bisnav_config nlohmann_json::nlohmann_json bisnav_warnings)
 install(TARGETS bisnav RUNTIME DESTINATION bin)
 target_link_libraries(bisnav PRIVATE bisnav_scenario)
 target_link_libraries(bisnav PRIVATE bisnav_planning bisnav_grid_io bisnav_distance_field)
+target_link_libraries(bisnav PRIVATE bisnav_maps)
 target_link_libraries(bisnav PRIVATE bisnav_avoidance)

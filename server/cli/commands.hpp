@@ -7,5 +7,6 @@ int cmdKinematics(int argc, char** argv);
 int cmdAvoid(int argc, char** argv);
 int cmdSim(int argc, char** argv);
 int cmdPlan(int argc, char** argv);
+int cmdSlam(int argc, char** argv);
 
 }  // namespace bisnav::cli

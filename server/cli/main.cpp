@@ -17,6 +17,7 @@ constexpr Command kCommands[] = {
     {"avoid", bisnav::cli::cmdAvoid, "avoid --sectors d1,..,dN --desired v,phi [--vehicle y] [--json]   Bayesian obstacle avoidance"},
     {"kinematics", bisnav::cli::cmdKinematics, "kinematics flat ...   flat-output geometry of a vehicle"},
     {"plan", bisnav::cli::cmdPlan, "plan [bench] --map ... --start x,y,th --goal x,y,th   motion planner (issue 5)"},
+    {"slam", bisnav::cli::cmdSlam, "slam replay|convert ...   landmark SLAM log replay, Victoria Park conversion"},
     {"sim", bisnav::cli::cmdSim, "sim run|batch <scenario.yaml> ...   headless simulator scenario runs"},
 };
 
