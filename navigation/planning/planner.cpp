@@ -198,8 +198,9 @@ PlanResult Planner::plan(const PlanRequest& req) const {
     nodes = {qs, qg};
     res.stage = "two-step";
   }
-  if (nodes.empty()) {
-    sub_deadline = clock.now() + 0.4 * timeLeft();
+  // Retry both variants with fresh random draws until the budget is spent.
+  for (int attempt = 0; nodes.empty() && !ctx.stop(); ++attempt) {
+    sub_deadline = clock.now() + (attempt == 0 ? 0.4 : 0.2) * timeLeft();
     std::vector<FlatConfig> holo = planning_internal::holonomicPath(ctx, qs, qg);
     if (!holo.empty()) {
       // Straight shortcuts of the holonomic path.
@@ -224,7 +225,7 @@ PlanResult Planner::plan(const PlanRequest& req) const {
     // RS-guided variant: the step-1 path is a Reeds-Shepp path (feasible, curvature jumps) with a
     // slightly larger radius, approximated piece by piece (cusps kept as nodes).
     if (nodes.empty() && !ctx.stop()) {
-      sub_deadline = deadline;
+      sub_deadline = clock.now() + 0.5 * timeLeft();
       const double rho = 1.1 / lp.kappaMax();
       std::vector<planning_internal::GuidePiece> guide = planning_internal::reedsSheppGuide(ctx, qs, qg, rho);
       std::vector<FlatConfig> out{qs};

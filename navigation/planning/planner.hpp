@@ -89,7 +89,8 @@ struct PlanResult {
   std::string stage;              // "two-step", "two-step+repair", "flat-rrt": which stage produced the path
 };
 
-// The footprint covered by discs along its long axis, checked against the DistanceField.
+// The footprint covered by small discs on its boundary (spacing <= 0.1 m) plus points on its axis,
+// checked against the DistanceField (see footprint_checker.cpp).
 class FootprintChecker {
  public:
   FootprintChecker(std::shared_ptr<const VehicleModel> model, std::shared_ptr<const DistanceField> field,
