@@ -11,3 +11,4 @@ endfunction()
 
 bisnav_add_bench(bench_kinematics SOURCES bench_kinematics.cpp LIBS bisnav_kinematics)
 bisnav_add_bench(bench_sim SOURCES bench_sim.cpp LIBS bisnav_simconfig bisnav_sim)
+bisnav_add_bench(bench_tick SOURCES bench_tick.cpp LIBS bisnav_mission_runner)
