@@ -28,3 +28,5 @@ target_link_libraries(bisnav_app
 add_executable(bisnavd bisnavd_main.cpp)
 target_link_libraries(bisnavd PRIVATE bisnav_app bisnav_server_config spdlog::spdlog bisnav_warnings)
 install(TARGETS bisnavd RUNTIME DESTINATION bin)
+add_library(bisnav_mapping_driver STATIC mapping_driver.cpp)
+target_link_libraries(bisnav_mapping_driver PUBLIC bisnav_maps bisnav_scenario bisnav_perception PRIVATE bisnav_warnings)
