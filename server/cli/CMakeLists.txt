@@ -12,5 +12,5 @@ target_link_libraries(bisnav PRIVATE bisnav_kinematics bisnav_config nlohmann_js
 install(TARGETS bisnav RUNTIME DESTINATION bin)
 target_link_libraries(bisnav PRIVATE bisnav_scenario)
 target_link_libraries(bisnav PRIVATE bisnav_planning bisnav_grid_io bisnav_distance_field)
-target_link_libraries(bisnav PRIVATE bisnav_maps)
+target_link_libraries(bisnav PRIVATE bisnav_maps bisnav_mapping_driver)
 target_link_libraries(bisnav PRIVATE bisnav_avoidance)
