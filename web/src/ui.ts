@@ -20,6 +20,8 @@ export const kModeNames: Record<ControlMode, string> = {
   flat: 'Flat',
   ttb: 'Trajectory tracking',
   frozen: 'Frozen nominal',
+  manual: 'Manual',
+  stop: 'Stop',
   none: 'Idle',
 };
 

@@ -64,7 +64,9 @@ describe('telemetry', () => {
   it('maps controlLaw modes onto the three multiplexer modes', () => {
     expect(decodeMode('flat')).toBe('flat');
     expect(decodeMode('frozen')).toBe('frozen');
-    for (const m of ['idle', 'manual', 'stop', undefined, 3]) expect(decodeMode(m)).toBe('none');
+    expect(decodeMode('manual')).toBe('manual');
+    expect(decodeMode('stop')).toBe('stop');
+    for (const m of ['idle', 'bogus', undefined, 3]) expect(decodeMode(m)).toBe('none');
   });
 });
 

@@ -60,7 +60,7 @@ describe('mission workflow in the store', () => {
     s = reduce(s, { type: 'telemetry', telemetry: tel({ t: 2, missionState: 'executing', mode: 'ttb', modeReason: 'pedestrian ahead' }), receivedAt: 2 });
     s = reduce(s, { type: 'telemetry', telemetry: tel({ t: 3, missionState: 'executing', mode: 'frozen', modeReason: 'far from nominal' }), receivedAt: 3 });
     s = reduce(s, { type: 'telemetry', telemetry: tel({ t: 4, missionState: 'arrived', mode: 'flat', pose: { x: 1, y: 0, theta: 0 } }), receivedAt: 4 });
-    expect(s.modeHistory.map((m) => m.mode)).toEqual(['flat', 'ttb', 'frozen', 'flat']);
+    expect(s.modeHistory.map((m) => m.mode)).toEqual(['flat', 'ttb', 'frozen']); // the band ends at arrival
     const texts = s.events.map((e) => `${e.kind}:${e.text}`);
     expect(texts).toContain('mode:Trajectory tracking: pedestrian ahead');
     expect(texts).toContain('mode:Frozen nominal: far from nominal');

@@ -37,12 +37,14 @@ export function decodeRole(v: unknown): Role | null {
   return v === 'viewer' || v === 'operator' || v === 'admin' ? v : null;
 }
 
-/** controlLaw.mode on the wire: idle|manual|flat|ttb|frozen|stop -> the three multiplexer modes or none. */
+/** controlLaw.mode on the wire: idle|manual|flat|ttb|frozen|stop (anything else -> none). */
 export function decodeMode(v: unknown): ControlMode {
   switch (v) {
     case 'flat': return 'flat';
     case 'ttb': return 'ttb';
     case 'frozen': return 'frozen';
+    case 'manual': return 'manual';
+    case 'stop': return 'stop';
     default: return 'none';
   }
 }

@@ -7,6 +7,8 @@ export const kModeColors: Record<ControlMode, string> = {
   flat: '#2e7d32',
   ttb: '#f9a825',
   frozen: '#c62828',
+  manual: '#1565c0',
+  stop: '#6a1b9a',
   none: '#546e7a',
 };
 
@@ -116,13 +118,16 @@ export function drawTimeline(c: HTMLCanvasElement, hist: ModeSample[]): void {
   const t0 = segs[0].t0;
   const t1 = Math.max(t0 + 1e-3, segs[segs.length - 1].t1);
   // Three lanes as in the paper's figures: Frozen on top, TTB middle, Flat bottom.
-  const lane: Record<ControlMode, number> = { frozen: 0, ttb: 1, flat: 2, none: 2 };
+  // Other modes (manual, stop, idle) leave the band empty, as in the figures.
+  const lane: Partial<Record<ControlMode, number>> = { frozen: 0, ttb: 1, flat: 2 };
   const lh = h / 3;
   for (const s of segs) {
+    const ln = lane[s.mode];
+    if (ln === undefined) continue;
     const x0 = ((s.t0 - t0) / (t1 - t0)) * w;
     const x1 = Math.max(x0 + 1, ((s.t1 - t0) / (t1 - t0)) * w);
     g.fillStyle = kModeColors[s.mode];
-    g.fillRect(x0, lane[s.mode] * lh + 1, x1 - x0, lh - 2);
+    g.fillRect(x0, ln * lh + 1, x1 - x0, lh - 2);
   }
 }
 

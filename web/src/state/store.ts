@@ -125,6 +125,8 @@ function modeLabel(m: string): string {
     case 'flat': return 'Flat';
     case 'ttb': return 'Trajectory tracking';
     case 'frozen': return 'Frozen nominal';
+    case 'manual': return 'Manual';
+    case 'stop': return 'Stop';
     default: return 'Idle';
   }
 }
@@ -140,7 +142,7 @@ function reduceTelemetry(s: AppState, tel: Telemetry, receivedAt: number): AppSt
   let modeHistory = s.modeHistory;
   let events = s.events;
   const lastMode = modeHistory.length > 0 ? modeHistory[modeHistory.length - 1].mode : null;
-  if (tel.missionState === 'executing' || tel.mode !== 'none') {
+  if (tel.missionState === 'executing' || tel.missionState === 'replanning' || tel.missionState === 'paused') {
     modeHistory = pushCapped(modeHistory, { t: tel.t, mode: tel.mode }, kMaxSeries);
     if (lastMode !== null && lastMode !== tel.mode) {
       const why = tel.modeReason ? `: ${tel.modeReason}` : '';

@@ -6,7 +6,7 @@
 export type Role = 'viewer' | 'operator' | 'admin';
 
 /** Multiplexer mode of the control-law selector (paper §4.1, Fig. 10). */
-export type ControlMode = 'flat' | 'ttb' | 'frozen' | 'none';
+export type ControlMode = 'flat' | 'ttb' | 'frozen' | 'manual' | 'stop' | 'none';
 
 export interface Pose {
   x: number;
