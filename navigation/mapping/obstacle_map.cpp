@@ -8,6 +8,10 @@
 
 namespace bisnav {
 
+// The map is one z layer [0, res) of the octree, written twice: at z = res/2 and at z = 3 res/2.
+// Both keys (0x8000, 0x8001) share every ancestor, so each inner node has all 8 children once the
+// area is known and OctoMap's pruning can merge uniform (clamped) free space; with a single layer
+// only 4 of 8 children ever exist and nothing prunes (115 MB for the car park instead of < 50).
 struct ObstacleMap::Impl {
   explicit Impl(const ObstacleMapOptions& o) : tree(o.resolution) {
     tree.setProbHit(o.prob_hit);
@@ -54,16 +58,32 @@ ScanInsertStats ObstacleMap::insertScan(const LaserScan& scan, const Pose2& map_
       if (opt_.no_return_free_m > 0 && r >= scan.range_max) {
         const double f = opt_.no_return_free_m;
         const Vec2 p = map_from_laser * Vec2((f + opt_.resolution) * std::cos(a), (f + opt_.resolution) * std::sin(a));
-        impl_->tree.insertRay(origin, octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), z), f);
+        for (int layer = 0; layer < 2; ++layer) {
+          const float dz = static_cast<float>(layer * opt_.resolution);
+          impl_->tree.insertRay(origin + octomap::point3d(0, 0, dz),
+                                octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), z + dz), f);
+        }
       }
     }
   }
-  if (cloud.size() > 0) impl_->tree.insertPointCloud(cloud, origin, opt_.max_range, false, false);
+  if (cloud.size() > 0) {
+    impl_->tree.insertPointCloud(cloud, origin, opt_.max_range, false, false);
+    // The twin layer (see Impl): identical updates one cell higher, so that uniform regions prune.
+    octomap::Pointcloud twin;
+    twin.reserve(cloud.size());
+    const float dz = static_cast<float>(opt_.resolution);
+    for (const auto& p : cloud) twin.push_back(p.x(), p.y(), p.z() + dz);
+    impl_->tree.insertPointCloud(twin, origin + octomap::point3d(0, 0, dz), opt_.max_range, false, false);
+  }
   return st;
 }
 
 void ObstacleMap::insertRay(const Vec2& from, const Vec2& to, bool hit) {
-  const float z = static_cast<float>(impl_->z);
+  for (int layer = 0; layer < 2; ++layer) insertRayLayer(from, to, hit, layer);
+}
+
+void ObstacleMap::insertRayLayer(const Vec2& from, const Vec2& to, bool hit, int layer) {
+  const float z = static_cast<float>(impl_->z + layer * opt_.resolution);
   const octomap::point3d o(static_cast<float>(from.x()), static_cast<float>(from.y()), z);
   const octomap::point3d e(static_cast<float>(to.x()), static_cast<float>(to.y()), z);
   if (hit) {

@@ -65,6 +65,7 @@ class ObstacleMap {
 
  private:
   struct Impl;
+  void insertRayLayer(const Vec2& from, const Vec2& to, bool hit, int layer);
   ObstacleMapOptions opt_;
   std::unique_ptr<Impl> impl_;
 };
