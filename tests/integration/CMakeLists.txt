@@ -1,2 +1,6 @@
 # integration tests
 bisnav_add_test(sim_determinism_test SOURCES sim_determinism_test.cpp LIBS bisnav_scenario LABEL integration)
+# bisnavd over loopback (server engineer): starts build/bin/bisnavd, Beast HTTP + WebSocket client.
+bisnav_add_test(server_api_test SOURCES server_api_test.cpp LIBS bisnav_core Boost::boost nlohmann_json::nlohmann_json Threads::Threads LABEL integration TIMEOUT 120)
+target_compile_definitions(server_api_test PRIVATE BISNAVD_BIN="$<TARGET_FILE:bisnavd>" BOOST_BEAST_USE_STD_STRING_VIEW)
+add_dependencies(server_api_test bisnavd)

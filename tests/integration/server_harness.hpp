@@ -1,0 +1,139 @@
+#pragma once
+// Test harness for bisnavd integration tests: starts the real binary on a loopback port with a
+// temporary config/user file, and talks HTTP + WebSocket to it with a Beast client.
+#include <boost/asio/connect.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+namespace bisnav::test {
+
+namespace beast = boost::beast;
+namespace bhttp = beast::http;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+using Json = nlohmann::json;
+
+struct HttpResult {
+  int status = 0;
+  std::string body;
+  std::map<std::string, std::string> headers;
+  Json json() const { return Json::parse(body, nullptr, false); }
+};
+
+class Server {
+ public:
+  // Starts bisnavd with an admin "admin"/"adminpass123" made by --set-password.
+  void start() {
+    dir_ = std::filesystem::temp_directory_path() / ("bisnavd-it-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    const std::string root = BISNAV_SOURCE_DIR;
+    cfg_ = (dir_ / "bisnavd.yaml").string();
+    std::ofstream(cfg_) << "bisnavd:\n  http: {address: 127.0.0.1, port: 0, web_root: " << (dir_ / "no-ui").string()
+                        << ", allowed_origins: [http://localhost:8080]}\n"
+                        << "  auth: {users_file: " << (dir_ / "users.json").string() << "}\n"
+                        << "  backend: {type: sim, scenario: " << root << "/config/scenarios/carpark_mapping_drive.yaml}\n"
+                        << "  maps: {directory: " << (dir_ / "maps").string() << "}\n  log: {level: warn}\n";
+    const std::string bin = std::string(BISNAVD_BIN);
+    const std::string cmd = "echo adminpass123 | " + bin + " --config " + cfg_ + " --set-password admin >/dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    int out[2];
+    ASSERT_EQ(::pipe(out), 0);
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(out[1], 1);
+      ::close(out[0]);
+      ::execl(bin.c_str(), bin.c_str(), "--config", cfg_.c_str(), static_cast<char*>(nullptr));
+      std::_Exit(127);
+    }
+    ::close(out[1]);
+    FILE* f = ::fdopen(out[0], "r");
+    char line[512];
+    while (std::fgets(line, sizeof line, f)) {
+      std::string s(line);
+      const auto p = s.find("127.0.0.1:");
+      if (p != std::string::npos) {
+        port_ = static_cast<unsigned short>(std::stoi(s.substr(p + 10)));
+        break;
+      }
+    }
+    out_ = f;
+    ASSERT_NE(port_, 0) << "bisnavd did not report its port";
+  }
+  void stop() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      int st = 0;
+      ::waitpid(pid_, &st, 0);
+      exit_status_ = st;
+      pid_ = -1;
+    }
+    if (out_) std::fclose(out_), out_ = nullptr;
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  unsigned short port() const { return port_; }
+  int exitStatus() const { return exit_status_; }
+
+  HttpResult request(bhttp::verb method, const std::string& target, const std::string& body = {},
+                     const std::map<std::string, std::string>& headers = {}) const {
+    net::io_context ioc;
+    beast::tcp_stream stream(ioc);
+    stream.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port_));
+    bhttp::request<bhttp::string_body> req{method, target, 11};
+    req.set(bhttp::field::host, "127.0.0.1:" + std::to_string(port_));
+    for (const auto& [k, v] : headers) req.set(k, v);
+    if (!body.empty() && headers.count("Content-Type") == 0) req.set(bhttp::field::content_type, "application/json");
+    req.body() = body;
+    req.prepare_payload();
+    bhttp::write(stream, req);
+    return readResponse(stream);
+  }
+  // Sends raw bytes and reads one response (for framing attacks).
+  HttpResult raw(const std::string& bytes) const {
+    net::io_context ioc;
+    beast::tcp_stream stream(ioc);
+    stream.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port_));
+    net::write(stream.socket(), net::buffer(bytes));
+    return readResponse(stream);
+  }
+
+ private:
+  static HttpResult readResponse(beast::tcp_stream& stream) {
+    beast::flat_buffer buf;
+    bhttp::response_parser<bhttp::string_body> p;
+    p.body_limit(64u << 20);
+    beast::error_code ec;
+    bhttp::read(stream, buf, p, ec);
+    HttpResult r;
+    if (ec) return r;
+    r.status = static_cast<int>(p.get().result_int());
+    r.body = p.get().body();
+    for (const auto& f : p.get()) r.headers[std::string(f.name_string())] = std::string(f.value());
+    return r;
+  }
+
+  std::filesystem::path dir_;
+  std::string cfg_;
+  pid_t pid_ = -1;
+  FILE* out_ = nullptr;
+  unsigned short port_ = 0;
+  int exit_status_ = -1;
+};
+
+}  // namespace bisnav::test
