@@ -63,7 +63,7 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 
-if(BISNAV_WEB)
+if(BISNAV_WEB AND EXISTS ${PROJECT_SOURCE_DIR}/web/CMakeLists.txt)
   add_subdirectory(web)
 endif()
 

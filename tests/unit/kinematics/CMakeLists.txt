@@ -1,1 +1,1 @@
-# unit tests of kinematics
+bisnav_add_test(kinematics_test SOURCES vehicle_model_test.cpp LIBS bisnav_kinematics)

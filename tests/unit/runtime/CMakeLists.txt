@@ -1,1 +1,1 @@
-# unit tests of runtime
+bisnav_add_test(runtime_vehicle_config_test SOURCES vehicle_config_test.cpp LIBS bisnav_config)
