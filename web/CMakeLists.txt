@@ -17,7 +17,27 @@ add_custom_command(
   COMMENT "web: npm ci"
   VERBATIM)
 
-file(GLOB_RECURSE BISNAV_WEB_SOURCES CONFIGURE_DEPENDS ${BISNAV_WEB_DIR}/src/*)
+# Listed explicitly (no GLOB in this project's CMake): add new web/src files here.
+set(BISNAV_WEB_SOURCES
+  ${BISNAV_WEB_DIR}/src/app.ts
+  ${BISNAV_WEB_DIR}/src/geom/hit_grid.ts
+  ${BISNAV_WEB_DIR}/src/geom/planned.ts
+  ${BISNAV_WEB_DIR}/src/geom/vehicle.ts
+  ${BISNAV_WEB_DIR}/src/geom/view.ts
+  ${BISNAV_WEB_DIR}/src/main.ts
+  ${BISNAV_WEB_DIR}/src/proto/api.ts
+  ${BISNAV_WEB_DIR}/src/proto/decode.ts
+  ${BISNAV_WEB_DIR}/src/proto/ws_client.ts
+  ${BISNAV_WEB_DIR}/src/render/map_renderer.ts
+  ${BISNAV_WEB_DIR}/src/render/plots.ts
+  ${BISNAV_WEB_DIR}/src/state/store.ts
+  ${BISNAV_WEB_DIR}/src/state/types.ts
+  ${BISNAV_WEB_DIR}/src/styles.css
+  ${BISNAV_WEB_DIR}/src/ui.ts
+  ${BISNAV_WEB_DIR}/src/widgets/deadman.ts
+  ${BISNAV_WEB_DIR}/src/widgets/joystick.ts
+  ${BISNAV_WEB_DIR}/src/widgets/map_view.ts
+)
 add_custom_command(
   OUTPUT ${BISNAV_WEB_INDEX} ${BISNAV_WEB_DIR}/dist/bisnav-manifest.txt
   COMMAND ${BISNAV_NPM} run build
