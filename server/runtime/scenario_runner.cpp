@@ -1,6 +1,7 @@
 #include "server/runtime/scenario_runner.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -121,6 +122,7 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
   const double dt = sc.control_period;
   const auto max_ticks = static_cast<std::uint64_t>(std::ceil(sc.duration / dt - 1e-9));
   const auto wall0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
   std::shared_ptr<const LaserScan> pending_scan;
   std::vector<PedestrianTruth> truth_peds;
   std::string end_reason = "time_limit";
@@ -182,6 +184,10 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
   m["sim_time_s"] = simulation.time();
   m["wall_time_s"] = wall;
   m["realtime_factor"] = wall > 0.0 ? simulation.time() / wall : 0.0;
+  // Process CPU time: the realtime factor that does not depend on other load on the machine.
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  m["cpu_time_s"] = cpu;
+  m["realtime_factor_cpu"] = cpu > 0.0 ? simulation.time() / cpu : 0.0;
   m["ticks"] = simulation.ticks();
   m["scans"] = scans;
   m["distance_m"] = simulation.distance();
@@ -201,6 +207,8 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
     nlohmann::json end = m;
     end.erase("wall_time_s");
     end.erase("realtime_factor");
+    end.erase("cpu_time_s");
+    end.erase("realtime_factor_cpu");
     end["type"] = "end";
     *opt.log << end.dump() << '\n';
   }

@@ -7,8 +7,9 @@
 // Metrics (always present): sim_time_s, wall_time_s, realtime_factor, ticks, scans, distance_m,
 // collisions {static, pedestrian, pedestrian_at_fault}, min_clearance_m {pedestrian, static}
 // (null when nothing was in range), seed, end_reason ("driver_finished" | "time_limit" |
-// "collision"); then the driver's own metrics (addMetrics). wall_time_s and realtime_factor are
-// the only non-deterministic values and are never written to the log.
+// "collision"), odometry_drift_m, cpu_time_s, realtime_factor_cpu (sim time / process CPU time);
+// then the driver's own metrics (addMetrics). wall_time_s, realtime_factor, cpu_time_s and
+// realtime_factor_cpu are the only non-deterministic values and are never written to the log.
 //
 // Thread-safety: a run uses the calling thread only; independent runs may execute in parallel.
 #include <cstdint>
