@@ -315,12 +315,22 @@ VehicleState VehicleModel::step(const VehicleState& s0, double v, double phi_dot
   s.v = v;
   s.phi = std::clamp(s.phi, -phi_max, phi_max);
   if (!(dt > 0.0)) return s;
-  auto deriv = [&](double theta, double phi, double& dx, double& dy, double& dth) {
+  // R reference point (tech-notes §2.2): x_R' = v_R cos(theta + f), theta' = v sin(phi - f) / (L cos f),
+  // v_R = v cos(phi) / cos(f).
+  struct SteerTerms {
+    double f, vr, omega;
+  };
+  auto steerTerms = [&](double phi) {
     const double f = rearSteer(phi), cf = std::cos(f);
-    const double vr = v * std::cos(phi) / cf;  // speed of R (tech-notes §2.2)
-    dx = vr * std::cos(theta + f);
-    dy = vr * std::sin(theta + f);
-    dth = v * std::sin(phi - f) / (L * cf);
+    return SteerTerms{f, v * std::cos(phi) / cf, v * std::sin(phi - f) / (L * cf)};
+  };
+  auto derivFrom = [](const SteerTerms& t, double theta, double& dx, double& dy, double& dth) {
+    dx = t.vr * std::cos(theta + t.f);
+    dy = t.vr * std::sin(theta + t.f);
+    dth = t.omega;
+  };
+  auto deriv = [&](double theta, double phi, double& dx, double& dy, double& dth) {
+    derivFrom(steerTerms(phi), theta, dx, dy, dth);
   };
   double remaining = dt;
   while (remaining > 0.0) {
@@ -349,16 +359,20 @@ VehicleState VehicleModel::step(const VehicleState& s0, double v, double phi_dot
     const int n = std::max(1, static_cast<int>(std::ceil(std::fabs(phi_dot) * h / 0.01)));
     const double hs = h / n;
     const double phi_start = s.phi;
+    // The steering terms depend on phi only; RK4 needs them at p0, pm, p1 (shared by k2 and k3).
+    SteerTerms t0 = steerTerms(phi_start);
     for (int k = 0; k < n; ++k) {
-      const double p0 = phi_start + k * hs * phi_dot, pm = p0 + 0.5 * hs * phi_dot, p1 = p0 + hs * phi_dot;
+      const double p0 = phi_start + k * hs * phi_dot;
+      const SteerTerms tm = steerTerms(p0 + 0.5 * hs * phi_dot), t1 = steerTerms(p0 + hs * phi_dot);
       double k1x, k1y, k1t, k2x, k2y, k2t, k3x, k3y, k3t, k4x, k4y, k4t;
-      deriv(s.theta, p0, k1x, k1y, k1t);
-      deriv(s.theta + 0.5 * hs * k1t, pm, k2x, k2y, k2t);
-      deriv(s.theta + 0.5 * hs * k2t, pm, k3x, k3y, k3t);
-      deriv(s.theta + hs * k3t, p1, k4x, k4y, k4t);
+      derivFrom(t0, s.theta, k1x, k1y, k1t);
+      derivFrom(tm, s.theta + 0.5 * hs * k1t, k2x, k2y, k2t);
+      derivFrom(tm, s.theta + 0.5 * hs * k2t, k3x, k3y, k3t);
+      derivFrom(t1, s.theta + hs * k3t, k4x, k4y, k4t);
       s.x += hs / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
       s.y += hs / 6.0 * (k1y + 2 * k2y + 2 * k3y + k4y);
       s.theta = wrapAngle(s.theta + hs / 6.0 * (k1t + 2 * k2t + 2 * k3t + k4t));
+      t0 = t1;
     }
     s.phi = h < remaining ? (phi_dot > 0.0 ? phi_max : -phi_max) : phi_start + h * phi_dot;
     remaining -= h;
