@@ -321,6 +321,8 @@ VehicleState VehicleModel::step(const VehicleState& s0, double v, double phi_dot
     double f, vr, omega;
   };
   auto steerTerms = [&](double phi) {
+    if (symmetric_) return SteerTerms{-phi, v, 2.0 * v * std::sin(phi) / L};  // f = -phi: v_R = v
+    if (standard_) return SteerTerms{0.0, v * std::cos(phi), v * std::sin(phi) / L};
     const double f = rearSteer(phi), cf = std::cos(f);
     return SteerTerms{f, v * std::cos(phi) / cf, v * std::sin(phi - f) / (L * cf)};
   };
