@@ -1,1 +1,21 @@
-# Debian package and systemd unit.
+# Debian package (CPack DEB): `cmake --build build --target package` -> build/bisnav_<ver>_amd64.deb
+# with bisnav, bisnavd, the UI (when BISNAV_WEB=ON), the shipped config and a systemd unit.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION share/bisnav/config)
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/bisnavd.packaged.yaml DESTINATION /etc/bisnav RENAME bisnavd.yaml)
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/bisnavd.service DESTINATION lib/systemd/system)
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION share/doc/bisnav)
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME bisnav)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Navigation appliance for bi-steerable autonomous cars (bisnavd + UI)")
+set(CPACK_PACKAGE_CONTACT "bisnav maintainers <bisnav@localhost>")
+set(CPACK_DEBIAN_PACKAGE_SECTION misc)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${CMAKE_CURRENT_SOURCE_DIR}/postinst;${CMAKE_CURRENT_SOURCE_DIR}/prerm")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+set(CPACK_SET_DESTDIR OFF)
+include(CPack)
