@@ -1,1 +1,1 @@
-# unit tests of can
+bisnav_add_test(can_vehicle_test SOURCES vehicle_can_test.cpp LIBS bisnav_can)
