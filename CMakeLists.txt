@@ -24,6 +24,11 @@ target_compile_options(bisnav_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(BISNAV_WERROR)
   target_compile_options(bisnav_warnings INTERFACE -Werror)
 endif()
+# GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string operator+ at -O2/-O3
+# (GCC PR 105329 / 105651, fixed in GCC 13); they depend on inlining, not on our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(bisnav_warnings INTERFACE -Wno-restrict)
+endif()
 if(BISNAV_SANITIZE)
   add_compile_options(-fsanitize=${BISNAV_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${BISNAV_SANITIZE})

@@ -1,1 +1,1 @@
-# unit tests of laser
+bisnav_add_test(laser_sick_test SOURCES sick_laser_test.cpp LIBS bisnav_laser)
