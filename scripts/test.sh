@@ -25,7 +25,7 @@ if [ "${BISNAV_SKIP_SANITIZE:-0}" != "1" ]; then
   echo "== ASan+UBSan build, unit tests"
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBISNAV_WERROR=ON \
     -DBISNAV_SANITIZE=address,undefined -DBISNAV_BENCH=OFF
-  cmake --build build-asan -j "$JOBS"
+  cmake --build build-asan -j "$JOBS" --target bisnav_unit_tests
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j "$JOBS" -L unit
 fi

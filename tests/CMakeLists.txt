@@ -16,6 +16,9 @@ function(bisnav_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main bisnav_warnings)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  if(T_LABEL STREQUAL "unit")
+    set_property(GLOBAL APPEND PROPERTY BISNAV_UNIT_TESTS ${name})
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
@@ -24,6 +27,13 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(integration)
+
+# `cmake --build <dir> --target bisnav_unit_tests` builds only what `ctest -L unit` runs (the sanitizer job).
+get_property(bisnav_unit_tests GLOBAL PROPERTY BISNAV_UNIT_TESTS)
+add_custom_target(bisnav_unit_tests)
+if(bisnav_unit_tests)
+  add_dependencies(bisnav_unit_tests ${bisnav_unit_tests})
+endif()
 if(BISNAV_BENCH)
   add_subdirectory(bench)
 endif()
