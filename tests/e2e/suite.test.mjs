@@ -130,25 +130,69 @@ step('start mapping', ['login'], async () => {
   await shot(page, 'mapping-started');
 });
 
+// Poses of the car during the mapping drive (from GET /state): goals are picked on this track,
+// where the map is known to be free (bisnavd treats unmapped cells as obstacles).
+const mappedPoses = [];
+
 step('drive with the joystick by touch (dead-man)', ['start mapping'], async () => {
   const { page } = op;
   const s0 = await opApi.state();
+  mappedPoses.push(s0.agvPosition);
   const jb = await page.getByTestId('joystick').boundingBox();
   const cx = jb.x + jb.width / 2;
   const cy = jb.y + jb.height / 2;
+  const r = jb.width / 2;
   const finger = await touchHold(page, cx, cy);
-  await finger.move(cx, cy - jb.height * 0.3); // forward, straight
+  await finger.move(cx, cy - r * 0.6); // forward, straight
   const held = await opApi.waitState((s) => Math.hypot(s.agvPosition.x - s0.agvPosition.x, s.agvPosition.y - s0.agvPosition.y) > 0.5, 8000, 'the car to move 0.5 m while the finger holds the joystick');
   await shot(page, 'joystick-held');
   assert.ok(held.driving === true || Math.abs(held.velocity?.vx ?? 0) > 0.05, 'driving while held');
-  await page.waitForTimeout(1500);
+  // A gentle weave (left, right, left) so that the laser sweeps the lane: beams along the lane
+  // axis have no return within range and leave the axis unmapped otherwise.
+  const segments = [[0, 2000], [-0.3, 2500], [0.3, 5000], [-0.3, 2500], [0, 1500]];
+  for (const [jx, ms] of segments) {
+    await finger.move(cx + jx * r, cy - r * 0.6);
+    const t0 = Date.now();
+    while (Date.now() - t0 < ms) {
+      mappedPoses.push((await opApi.state()).agvPosition);
+      await page.waitForTimeout(150);
+    }
+  }
+  await shot(page, 'joystick-weave');
   await finger.lift();
   await opApi.waitState((s) => Math.abs(s.velocity?.vx ?? 0) < 0.05, 3000, 'the car to stop after the finger lifts');
   const s1 = await opApi.state();
   await page.waitForTimeout(800);
   const s2 = await opApi.state();
   assert.ok(Math.hypot(s2.agvPosition.x - s1.agvPosition.x, s2.agvPosition.y - s1.agvPosition.y) < 0.1, 'no motion after release');
+  mappedPoses.push(s2.agvPosition);
+  const driven = mappedPoses.reduce((acc, p, i) => (i ? acc + Math.hypot(p.x - mappedPoses[i - 1].x, p.y - mappedPoses[i - 1].y) : 0), 0);
+  console.log(`# mapping drive: ${driven.toFixed(1)} m by joystick`);
+  assert.ok(driven > 5, `drove ${driven} m`);
   await shot(page, 'joystick-released');
+});
+
+step('STOP while the joystick is still held stops the car (GET /api/v1/state)', ['drive with the joystick by touch (dead-man)'], async () => {
+  const { page } = op;
+  const jb = await page.getByTestId('joystick').boundingBox();
+  const sb = await page.getByTestId('stop').boundingBox();
+  const joy = { x: jb.x + jb.width / 2, y: jb.y + jb.height * 0.25, id: 1 };
+  const stop = { x: sb.x + sb.width / 2, y: sb.y + sb.height / 2, id: 2 };
+  const s = await page.context().newCDPSession(page);
+  await s.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ ...joy, y: joy.y + 40 }] });
+  await s.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [joy] });
+  const moving = await opApi.waitState((st) => Math.abs(st.velocity?.vx ?? 0) > 0.3, 8000, 'moving by joystick');
+  mappedPoses.push(moving.agvPosition);
+  // Second finger on STOP while the first one keeps the joystick deflected.
+  await s.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [joy, stop] });
+  const t0 = Date.now();
+  const st = await opApi.waitState((x) => Math.abs(x.velocity?.vx ?? 0) < 0.02, 4000, 'v = 0 after STOP with the joystick still held');
+  console.log(`# STOP (joystick still held) -> v < 0.02 m/s seen through GET /state after ${Date.now() - t0} ms (100 ms polling)`);
+  await shot(page, 'stop-while-joystick-held');
+  await s.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  await s.detach();
+  mappedPoses.push(st.agvPosition);
+  assert.equal(st.mission.state, 'mapping', 'STOP in mapping keeps the mapping state (docs/api.md)');
 });
 
 step('save the map', ['start mapping'], async () => {
@@ -175,6 +219,7 @@ async function placeGoal(page, goal) {
   const p = await screenOf(page, goal);
   const len = 60;
   await touchDrag(page, p.x, p.y, p.x + len * Math.cos(goal.theta), p.y - len * Math.sin(goal.theta));
+  await page.waitForTimeout(200);
   const info = await page.getByTestId('goal-info').textContent();
   const m = /Goal ([-\d.]+), ([-\d.]+) m, heading ([-\d]+)°/.exec(info);
   assert.ok(m, `goal shown: ${info}`);
@@ -183,16 +228,47 @@ async function placeGoal(page, goal) {
   assert.ok(Math.abs(dh) < 5, `goal heading ${info}`);
 }
 
+/** Candidate goals on the mapping track at the given fractions of its length (poses of R). */
+function trackGoals(fractions) {
+  return fractions.map((f) => {
+    const p = mappedPoses[Math.min(mappedPoses.length - 1, Math.max(0, Math.round(f * (mappedPoses.length - 1))))];
+    return { x: p.x, y: p.y, theta: p.theta };
+  });
+}
+
+/**
+ * Places each candidate goal by touch and taps Plan until one gives a proposed path; a refused
+ * goal (e.g. INVALID_GOAL on an unmapped cell) must show its reason in the goal panel.
+ */
+async function planOneOf(page, goals, label) {
+  const tried = [];
+  for (const g of goals) {
+    await placeGoal(page, g);
+    await tap(page, 'plan');
+    await page.waitForFunction(() => {
+      const st = document.querySelector('[data-testid="mission-state"]')?.dataset.state;
+      const msg = document.querySelector('[data-testid="message"]')?.textContent ?? '';
+      return st === 'pathProposed' || /^plan: /.test(msg);
+    }, null, { timeout: 60000 });
+    if ((await missionState(page)) === 'pathProposed') return g;
+    const why = await page.getByTestId('path-info').textContent();
+    tried.push(`(${g.x.toFixed(1)}, ${g.y.toFixed(1)}): ${(await page.getByTestId('message').textContent()).trim()} / panel: ${why.trim()}`);
+    await shot(page, `${label}-refused-${tried.length}`);
+  }
+  throw new Error(`no candidate goal could be planned:\n  ${tried.join('\n  ')}`);
+}
+
 step('tap a goal and drag its heading', ['save the map'], async () => {
-  await placeGoal(op.page, goalA);
+  await placeGoal(op.page, { ...trackGoals([0.3])[0], theta: Math.PI / 2 }); // heading set by the drag, not the track
   await shot(op.page, 'goal-set');
+  await op.page.getByTestId('goal-clear').tap();
 });
 
 let firstPathId = null;
 step('plan', ['tap a goal and drag its heading'], async () => {
   const { page } = op;
-  await tap(page, 'plan');
-  await waitUiState(page, 'pathProposed', 60000);
+  // From the end of the track back towards its start: a path the car can follow in the mapped lane.
+  await planOneOf(page, trackGoals([0.35, 0.25, 0.5, 0.15]), 'plan');
   const info = await page.getByTestId('path-info').textContent();
   assert.match(info, /Path [\d.]+ m · [\d.]+ s · \d+ cusps?/);
   const cur = await opApi.call('GET', '/missions/current');
@@ -238,19 +314,44 @@ step('start with confirmation', ['validate'], async () => {
   await shot(page, 'executing');
 });
 
+/**
+ * Polls until done(state) or the control loop has held the car in "stop" for stuckS seconds
+ * while the mission still executes (then fails with the server's reason instead of timing out).
+ */
+async function watchExecution(page, done, timeoutMs, what, stuckS = 20) {
+  const t0 = Date.now();
+  let stopSince = null;
+  for (;;) {
+    const st = await opApi.state();
+    if (await done(st)) return st;
+    const law = st.controlLaw ?? {};
+    if (law.mode === 'stop' && ['executing', 'replanning'].includes(st.mission.state)) {
+      stopSince ??= Date.now();
+      if (Date.now() - stopSince > stuckS * 1000) {
+        throw new Error(`${what}: the car has been held in controlLaw "stop" (${law.reason}) for ${stuckS} s while the mission is ${st.mission.state}`);
+      }
+    } else {
+      stopSince = null;
+    }
+    if (Date.now() - t0 > timeoutMs) throw new Error(`${what}: timeout; mission ${st.mission.state}, controlLaw ${JSON.stringify(law)}`);
+    await page.waitForTimeout(250);
+  }
+}
+
 step('mode indicator changes when pedestrians interfere', ['start with confirmation'], async () => {
   const { page } = op;
-  await page.waitForFunction(() => (window.__modes ?? []).some((m) => m === 'ttb' || m === 'frozen') || document.querySelector('[data-testid="mission-state"]')?.dataset.state === 'arrived', null, { timeout: 180000 });
-  for (const m of await page.evaluate(() => window.__modes)) modesSeen.add(m);
+  await watchExecution(page, async (st) => {
+    for (const m of await page.evaluate(() => window.__modes)) modesSeen.add(m);
+    return modesSeen.has('ttb') || modesSeen.has('frozen') || st.mission.state === 'arrived';
+  }, 180000, 'mode change');
   await shot(page, 'mode-change');
   assert.ok(modesSeen.has('ttb') || modesSeen.has('frozen'), `modes seen during execution: ${[...modesSeen].join(', ')}`);
 }, 200000);
 
 step('arrive', ['start with confirmation'], async () => {
   const { page } = op;
-  await waitUiState(page, 'arrived', 240000);
-  const st = await opApi.state();
-  assert.equal(st.mission.state, 'arrived');
+  await watchExecution(page, (st) => st.mission.state === 'arrived', 240000, 'arrival');
+  await waitUiState(page, 'arrived', 5000);
   await page.getByTestId('tab-run').tap();
   await page.waitForTimeout(500);
   await shot(page, 'arrived');
@@ -262,13 +363,10 @@ step('STOP during execution stops the car (checked through GET /api/v1/state)', 
   let st = await opApi.state();
   if (!['executing', 'replanning'].includes(st.mission.state)) {
     // Previous mission arrived (or never started): drive back towards the start and stop half-way.
-    if (['pathProposed', 'validated', 'executing', 'paused', 'replanning', 'stopped', 'arrived', 'goalSet', 'planning'].includes(st.mission.state) && st.mission.state !== 'arrived' && st.mission.state !== 'stopped') {
+    if (['pathProposed', 'validated', 'paused', 'goalSet', 'planning'].includes(st.mission.state)) {
       await opApi.call('POST', '/missions/current/cancel', {});
     }
-    const back = { x: st.agvPosition.x - 15, y: st.agvPosition.y, theta: Math.PI };
-    await placeGoal(page, back);
-    await tap(page, 'plan');
-    await waitUiState(page, 'pathProposed', 60000);
+    await planOneOf(page, trackGoals([0.9, 0.8, 1.0, 0.7]), 'stop-plan');
     await tap(page, 'validate');
     await waitUiState(page, 'validated', 10000);
     await tap(page, 'start');

@@ -199,6 +199,7 @@ export class App {
 
   // ---- operator actions -------------------------------------------------------------------
   private async run(what: string, fn: () => Promise<void>): Promise<boolean> {
+    this.store.dispatch({ type: 'error', message: null });
     this.store.dispatch({ type: 'busy', what });
     try {
       await fn();

@@ -116,7 +116,19 @@ export function bindUi(app: App): void {
   $('confirm-no').addEventListener('click', () => { $('confirm').hidden = true; });
   $('confirm-yes').addEventListener('click', () => { $('confirm').hidden = true; void app.start(); });
   $('pause').addEventListener('click', () => void app.pauseOrResume());
-  $('stop').addEventListener('click', () => { joystick.releaseAll(); void app.stop(); });
+  // STOP acts on the first contact (pointerdown), not on the synthesised click: no tap delay, and it
+  // works while the other hand still holds the joystick (a multi-touch gesture yields no click).
+  // The click (keyboard, mouse) is deduplicated against a pointerdown just before it.
+  let lastStopAt = 0;
+  const doStop = () => {
+    const now = Date.now();
+    if (now - lastStopAt < 600) return;
+    lastStopAt = now;
+    joystick.releaseAll();
+    void app.stop();
+  };
+  $('stop').addEventListener('pointerdown', (e) => { e.preventDefault(); doStop(); });
+  $('stop').addEventListener('click', doStop);
   $('logout').addEventListener('click', () => void app.logout());
 
   // Login

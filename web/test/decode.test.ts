@@ -165,3 +165,20 @@ describe('lease ownership from broadcast frames', () => {
     expect(s.points[0].x).toBeCloseTo(3);
   });
 });
+
+describe('reason codes in plain words', () => {
+  it('a control-loop stop during execution is explained and marks the health item', () => {
+    const t = decodeTelemetry({ ...telemetryFrame, controlLaw: { mode: 'stop', since: 1, reason: 'stale_odometry' } }, { mount: { x: 0, y: 0, theta: 0 }, prev: null })!;
+    expect(t.mode).toBe('stop');
+    expect(t.modeReason).toBe('odometry is out of date (vehicle link)');
+    expect(t.stopReason).toBe('odometry is out of date (vehicle link)');
+    expect(t.health.vehicleLink).toBe('fault');
+  });
+  it('switch reasons and unknown codes', () => {
+    const t = decodeTelemetry({ ...telemetryFrame, controlLaw: { mode: 'frozen', reason: 'too_far_behind' } }, { mount: { x: 0, y: 0, theta: 0 }, prev: null })!;
+    expect(t.modeReason).toMatch(/frozen/);
+    expect(t.stopReason).toBeNull();
+    expect(stopReasonText('stopped', 'some_new_code', {}, [])).toBe('some new code');
+    expect(stopReasonText('stopped', 'Operator pressed STOP on the touchscreen', {}, [])).toBe('Operator pressed STOP on the touchscreen');
+  });
+});

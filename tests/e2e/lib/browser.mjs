@@ -52,8 +52,12 @@ async function cdp(page) {
   return page.__cdp;
 }
 
-/** Touch-drag with one finger from (x0,y0) to (x1,y1) in `steps` moves; holdMs at the end before lifting. */
-export async function touchDrag(page, x0, y0, x1, y1, { steps = 8, stepMs = 16, holdMs = 0 } = {}) {
+/**
+ * Touch-drag with one finger from (x0,y0) to (x1,y1) in `steps` moves; holdMs at the end before
+ * lifting. The default hold makes the finger stop before it lifts: a fast lift starts a fling,
+ * and Chromium swallows the next tap to stop the fling (seen in this suite).
+ */
+export async function touchDrag(page, x0, y0, x1, y1, { steps = 8, stepMs = 16, holdMs = 150 } = {}) {
   const s = await cdp(page);
   await s.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: x0, y: y0, id: 1 }] });
   for (let i = 1; i <= steps; i++) {
@@ -85,6 +89,7 @@ export async function pinch(page, cx, cy, d0, d1, steps = 8) {
     await s.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: pts(d0 + ((d1 - d0) * i) / steps) });
     await page.waitForTimeout(16);
   }
+  await page.waitForTimeout(150);
   await s.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
 }
 

@@ -6,6 +6,7 @@ import type {
   Pedestrian, Point, Pose, Role, Telemetry,
 } from '../state/types';
 import { kDefaultFactsheet } from '../geom/vehicle';
+import { plainReason, reasonHealth } from './reasons';
 
 type Obj = Record<string, unknown>;
 
@@ -282,14 +283,16 @@ export function decodeHealth(errors: unknown, loc: unknown): Health {
 }
 
 /** Plain-words reason for a stop, from the mission reason, e-stop state and errors. */
-export function stopReasonText(missionState: string, missionReason: string, safety: unknown, errors: unknown): string | null {
+export function stopReasonText(missionState: string, missionReason: string, safety: unknown, errors: unknown, lawMode = '', lawReason = ''): string | null {
   const parts: string[] = [];
+  // The control loop holds the car (e.g. stale odometry) while the mission is still executing.
+  if (lawMode === 'stop' && lawReason && missionState !== 'stopped' && missionState !== 'paused') parts.push(plainReason(lawReason));
   if (isObj(safety)) {
     const e = str(safety.eStop, 'NONE');
     if (e !== 'NONE' && e !== '') parts.push(`emergency stop (${e.toLowerCase()})`);
     if (safety.fieldViolation === true) parts.push('obstacle in the protective field');
   }
-  if (missionState === 'stopped') parts.unshift(missionReason ? missionReason : 'stop requested');
+  if (missionState === 'stopped') parts.unshift(missionReason ? plainReason(missionReason) : 'stop requested');
   if (missionState === 'paused') parts.unshift('paused by the operator');
   if (Array.isArray(errors)) {
     for (const e of errors) {
@@ -297,6 +300,12 @@ export function stopReasonText(missionState: string, missionReason: string, safe
     }
   }
   return parts.length > 0 ? parts.join('; ') : null;
+}
+
+function lawHealth(h: Health, lawMode: string, lawReason: string): Health {
+  if (lawMode !== 'stop') return h;
+  const which = reasonHealth(lawReason);
+  return which ? { ...h, [which]: 'fault' } : h;
 }
 
 export interface TelemetryContext {
@@ -329,19 +338,19 @@ export function decodeTelemetry(v: unknown, ctx: TelemetryContext): Telemetry | 
     cmdV: num(cmd.v, num(vel.v, 0)),
     cmdPhi: num(cmd.phi, num(steer.front, 0)),
     mode: decodeMode(law.mode),
-    modeReason: str(law.reason),
+    modeReason: plainReason(str(law.reason)),
     plannedV: planned ? numOrNull(planned.v) : null,
     plannedPhi: planned ? numOrNull(planned.phi) : null,
     nominal: decodePose(v.nominal),
     scan: ctx.prev?.scan ?? null,
     pedestrians: decodePedestrians(v.pedestrians),
     distribution: ctx.prev?.distribution ?? null,
-    health: decodeHealth(v.errors, v.localization),
+    health: lawHealth(decodeHealth(v.errors, v.localization), lawMode, str(law.reason)),
     missionState,
     driving: Math.abs(num(vel.v, 0)) > 1e-3 || lawMode === 'manual',
     paused: missionState === 'paused',
     eStop: str(safety.eStop, 'NONE') !== 'NONE',
-    stopReason: stopReasonText(missionState, mission?.reason ?? '', safety, v.errors),
+    stopReason: stopReasonText(missionState, mission?.reason ?? '', safety, v.errors, lawMode, str(law.reason)),
     mapping: null,
   };
 }
