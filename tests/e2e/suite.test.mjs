@@ -100,6 +100,17 @@ step('layout: main controls inside 800x480, >= 44 px, not overlapping', ['login'
     await page.waitForTimeout(200);
     assert.deepEqual(await layoutProblems(page), [], `panel ${panel}`);
   }
+  // The tablet size too (1280x800), then back to the car's screen.
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await page.waitForTimeout(300);
+  for (const panel of ['map', 'goal', 'run']) {
+    await page.getByTestId(`tab-${panel}`).tap();
+    await page.waitForTimeout(200);
+    assert.deepEqual(await layoutProblems(page), [], `panel ${panel} at 1280x800`);
+  }
+  await shot(page, 'tablet-layout');
+  await page.setViewportSize({ width: 800, height: 480 });
+  await page.waitForTimeout(300);
   await page.getByTestId('tab-map').tap();
 });
 
