@@ -22,7 +22,22 @@ struct ObstacleMap::Impl {
   }
   octomap::OcTree tree;
   double z = 0.0;
+  octomap::KeySet free_cells, occupied_cells;  // per-scan scratch (kept to reuse the buckets)
+  bool dirty = false;                          // lazy updates since the last compact()
+  int scans_since_compact = 0;
 };
+
+namespace {
+constexpr int kCompactEvery = 25;  // scans between inner-node updates + pruning (bounds memory)
+}  // namespace
+
+void ObstacleMap::compact() const {
+  if (!impl_->dirty) return;
+  impl_->tree.updateInnerOccupancy();
+  impl_->tree.prune();
+  impl_->dirty = false;
+  impl_->scans_since_compact = 0;
+}
 
 ObstacleMap::ObstacleMap(ObstacleMapOptions options) : opt_(options), impl_(std::make_unique<Impl>(opt_)) {
   impl_->z = 0.5 * opt_.resolution;  // the middle of the z = 0 layer
@@ -31,7 +46,11 @@ ObstacleMap::~ObstacleMap() = default;
 ObstacleMap::ObstacleMap(ObstacleMap&&) noexcept = default;
 ObstacleMap& ObstacleMap::operator=(ObstacleMap&&) noexcept = default;
 
-void ObstacleMap::clear() { impl_->tree.clear(); }
+void ObstacleMap::clear() {
+  impl_->tree.clear();
+  impl_->dirty = false;
+  impl_->scans_since_compact = 0;
+}
 bool ObstacleMap::empty() const { return impl_->tree.size() == 0; }
 
 ScanInsertStats ObstacleMap::insertScan(const LaserScan& scan, const Pose2& map_from_vehicle) {
@@ -67,13 +86,29 @@ ScanInsertStats ObstacleMap::insertScan(const LaserScan& scan, const Pose2& map_
     }
   }
   if (cloud.size() > 0) {
-    impl_->tree.insertPointCloud(cloud, origin, opt_.max_range, false, false);
-    // The twin layer (see Impl): identical updates one cell higher, so that uniform regions prune.
-    octomap::Pointcloud twin;
-    twin.reserve(cloud.size());
-    const float dz = static_cast<float>(opt_.resolution);
-    for (const auto& p : cloud) twin.push_back(p.x(), p.y(), p.z() + dz);
-    impl_->tree.insertPointCloud(twin, origin + octomap::point3d(0, 0, dz), opt_.max_range, false, false);
+    // One ray cast per beam (computeUpdate: each cell once per scan, hits win over free), then the
+    // same keys in both layers with lazy evaluation (no inner-node update per cell); inner nodes
+    // are brought up to date and uniform regions pruned every kCompactEvery scans and before any
+    // query of the whole tree (compact()). Point queries read leaves, which are always current.
+    auto& tree = impl_->tree;
+    impl_->free_cells.clear();
+    impl_->occupied_cells.clear();
+    tree.computeUpdate(cloud, origin, impl_->free_cells, impl_->occupied_cells, opt_.max_range);
+    for (const auto& k : impl_->free_cells) {
+      if (impl_->occupied_cells.count(k)) continue;
+      octomap::OcTreeKey twin = k;
+      twin[2] = static_cast<octomap::key_type>(twin[2] + 1);
+      tree.updateNode(k, false, true);
+      tree.updateNode(twin, false, true);
+    }
+    for (const auto& k : impl_->occupied_cells) {
+      octomap::OcTreeKey twin = k;
+      twin[2] = static_cast<octomap::key_type>(twin[2] + 1);
+      tree.updateNode(k, true, true);
+      tree.updateNode(twin, true, true);
+    }
+    impl_->dirty = true;
+    if (++impl_->scans_since_compact >= kCompactEvery) compact();
   }
   return st;
 }
@@ -109,6 +144,7 @@ bool ObstacleMap::isOccupied(const Vec2& p) const {
 OccupancyGrid ObstacleMap::toGrid(const GridGeometry* geometry) const {
   OccupancyGrid g;
   const double res = opt_.resolution;
+  compact();
   auto& tree = impl_->tree;
   if (geometry) {
     g.geometry = *geometry;
@@ -146,7 +182,13 @@ OccupancyGrid ObstacleMap::toGrid(const GridGeometry* geometry) const {
   return g;
 }
 
-std::size_t ObstacleMap::leafCount() const { return impl_->tree.getNumLeafNodes(); }
-std::size_t ObstacleMap::memoryBytes() const { return impl_->tree.memoryUsage(); }
+std::size_t ObstacleMap::leafCount() const {
+  compact();
+  return impl_->tree.getNumLeafNodes();
+}
+std::size_t ObstacleMap::memoryBytes() const {
+  compact();
+  return impl_->tree.memoryUsage();
+}
 
 }  // namespace bisnav

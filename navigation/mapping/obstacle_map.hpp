@@ -59,6 +59,11 @@ class ObstacleMap {
   // known cells (origin on the cell lattice). Occupied where p > occupied_threshold.
   OccupancyGrid toGrid(const GridGeometry* geometry = nullptr) const;
 
+  // Brings the inner nodes up to date and prunes uniform regions. insertScan() does it every 25
+  // scans and the whole-tree queries below before they read; logically const (the represented
+  // map does not change).
+  void compact() const;
+
   std::size_t leafCount() const;    // known leaves (a pruned leaf counts once)
   std::size_t memoryBytes() const;  // OctoMap's memoryUsage()
   bool empty() const;

@@ -5,7 +5,9 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <random>
 
 #include "navigation/slam/ekf_slam.hpp"
@@ -42,6 +44,21 @@ std::vector<LandmarkObservation> observe(const std::vector<Vec2>& lms, const Pos
   return z;
 }
 
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+// Every update is timed on its own (thread CPU time, and wall time which on a shared machine also
+// contains waiting for a core); the p50/p99 of those are reported as counters (ms).
 void runUpdate(benchmark::State& state, SlamFilterType type) {
   const auto lms = layout(120, 3);
   std::mt19937 rng(5);
@@ -55,7 +72,7 @@ void runUpdate(benchmark::State& state, SlamFilterType type) {
     slam->predict(d, odometryCovariance(d, OdometryNoise{}));
     slam->update(observe(lms, truth, static_cast<std::size_t>(state.range(0)), rng));
   }
-  std::vector<double> ms;
+  std::vector<double> cpu_ms, wall_ms;
   for (auto _ : state) {
     state.PauseTiming();
     const Pose2 d{0.14, 0.0, 0.01};
@@ -63,9 +80,16 @@ void runUpdate(benchmark::State& state, SlamFilterType type) {
     auto z = observe(lms, truth, static_cast<std::size_t>(state.range(0)), rng);
     slam->predict(d, odometryCovariance(d, OdometryNoise{}));
     state.ResumeTiming();
+    const double c0 = threadCpuMs();
+    const auto w0 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(slam->update(z));
+    wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count());
+    cpu_ms.push_back(threadCpuMs() - c0);
   }
   state.counters["map_landmarks"] = static_cast<double>(slam->map().landmarks.size());
+  state.counters["cpu_ms_p50"] = percentile(cpu_ms, 0.50);
+  state.counters["cpu_ms_p99"] = percentile(cpu_ms, 0.99);
+  state.counters["wall_ms_p99"] = percentile(wall_ms, 0.99);
 }
 
 void BM_GpfUpdate(benchmark::State& s) { runUpdate(s, SlamFilterType::kGpf); }
