@@ -35,6 +35,15 @@ struct PedestrianView {
   double x = 0, y = 0, vx = 0, vy = 0;  // map frame, m and m/s
 };
 
+// The fused avoidance distribution of one tick (MissionRunner's display grid, row-major v x phi).
+struct AvoidanceView {
+  int v_cells = 0, phi_cells = 0;
+  double v_min = 0, v_max = 0, phi_min = 0, phi_max = 0;  // m/s, rad: cell-centre ranges
+  std::vector<float> values;
+  Command desired;  // the law's command
+  Command fused;    // after the avoidance
+};
+
 // One control tick, immutable once published (shared by all readers).
 struct TelemetryFrame {
   std::uint64_t seq = 0;
@@ -57,7 +66,8 @@ struct TelemetryFrame {
   std::vector<PedestrianView> pedestrians;
   std::shared_ptr<const LaserScan> scan;         // newest scan (may be the previous tick's)
   bool scan_is_new = false;
-  nlohmann::json avoidance;                      // null unless the runner provides it (not built on the control thread)
+  std::optional<Command> planned;                // the control law's command (before avoidance + limiter)
+  std::shared_ptr<const AvoidanceView> avoidance; // null unless requested (WS topic avoidance) and executing
   std::vector<StatusError> errors;
   double tick_ms = 0.0;
   double period_ms = 50.0;

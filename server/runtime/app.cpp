@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "drivers/sim/simulation.hpp"
+#include "navigation/core/angle.hpp"
 #include "navigation/mapping/distance_field.hpp"
 #include "navigation/mapping/obstacle_map.hpp"
 #include "navigation/planning/planner.hpp"
@@ -30,6 +31,7 @@
 #include "server/runtime/map_store.hpp"
 #include "server/runtime/mission_runner.hpp"
 #include "server/runtime/scenario_config.hpp"
+#include "server/runtime/slam_worker.hpp"
 #include "server/ws/telemetry_hub.hpp"
 #include "server/ws/websocket_session.hpp"
 
@@ -89,6 +91,20 @@ Error planError(const PlanResult& r) {
   }
 }
 
+// The MissionRunner's Localiser port on bisnavd: the SLAM worker's latest map_from_odom (a copy
+// under a short mutex, no allocation) composed with the current dead-reckoned pose.
+class WorkerLocaliser final : public Localiser {
+ public:
+  explicit WorkerLocaliser(const SlamWorker& w) : w_(w) {}
+  const char* name() const override { return "slam-worker"; }
+  Pose2 update(const OdometrySample&, const OdometryPose& p, const LaserScan*) override {
+    return w_.estimate().map_from_odom * p.odom_from_vehicle;
+  }
+
+ private:
+  const SlamWorker& w_;
+};
+
 bool teleopState(MissionState s) {
   return s == MissionState::kIdle || s == MissionState::kMapping || s == MissionState::kMapReady ||
          s == MissionState::kArrived || s == MissionState::kStopped || s == MissionState::kGoalSet ||
@@ -110,7 +126,7 @@ class AppImpl final : public App, public http::ApiBackend {
         statics_(http::StaticFiles::load(cfg_.web_root)),
         server_(std::make_shared<http::ServerContext>()),
         t0_(std::chrono::steady_clock::now()) {
-    map_from_odom_ = scenario_.sim.initial.pose();
+    slam_ = std::make_unique<SlamWorker>(model_, SlamWorkerOptions{}, scenario_.sim.initial.pose());
     auto& L = server_->limits;
     L.max_connections = cfg_.max_connections;
     L.read_timeout = std::chrono::seconds(cfg_.read_timeout_s);
@@ -136,6 +152,7 @@ class AppImpl final : public App, public http::ApiBackend {
     if (auto active = maps_.active()) {
       (void)wf_.apply(ev::ActivateMap{*active}, 0.0);
       mission_state_.store(wf_.state());
+      if (auto m = maps_.get(*active)) slam_->localise(m->landmarks, std::nullopt);
     }
   }
 
@@ -172,7 +189,6 @@ class AppImpl final : public App, public http::ApiBackend {
     });
     control_thread_ = std::thread([this] { controlLoop(); });
     planner_thread_ = std::thread([this] { plannerLoop(); });
-    mapping_thread_ = std::thread([this] { mappingLoop(); });
     ioc_.run();
     shutdownWorkers();
     spdlog::info("bisnavd stopped");
@@ -256,7 +272,12 @@ class AppImpl final : public App, public http::ApiBackend {
   Result<http::MissionView> activateMap(const std::string& id) override {
     std::lock_guard lk(wf_mu_);
     if (!wf_.allows(ev::ActivateMap{id})) return conflictLocked(ev::ActivateMap{id});
+    auto m = maps_.get(id);
+    if (!m) return m.error();
     if (auto st = maps_.activate(id); !st) return st.error();
+    // The car stays where it is: localise on the map's landmarks from the current estimate (when
+    // the map was made elsewhere, initPosition relocalises).
+    slam_->localise(m->landmarks, std::nullopt);
     return applyLocked(ev::ActivateMap{id});
   }
   Status deleteMap(const std::string& id) override {
@@ -275,33 +296,26 @@ class AppImpl final : public App, public http::ApiBackend {
   Result<http::MissionView> startMapping() override {
     std::lock_guard lk(wf_mu_);
     if (!wf_.allows(ev::StartMapping{})) return conflictLocked(ev::StartMapping{});
-    {
-      std::lock_guard mk(map_mu_);
-      ObstacleMapOptions opt;
-      building_ = std::make_unique<ObstacleMap>(opt);
-      scan_q_.clear();
-      mapping_active_ = true;
-    }
+    slam_->startMapping();  // SLAM in mapping mode from the current pose; obstacle map at the SLAM pose
     return applyLocked(ev::StartMapping{});
   }
   Result<http::MissionView> stopMapping(const std::string& map_id, bool save, Json* map_out) override {
     std::lock_guard lk(wf_mu_);
     if (!wf_.allows(ev::SaveMap{map_id})) return conflictLocked(ev::SaveMap{map_id});
-    std::unique_ptr<ObstacleMap> built;
-    {
-      std::unique_lock mk(map_mu_);
-      mapping_active_ = false;
-      map_cv_.wait_for(mk, std::chrono::seconds(5), [this] { return scan_q_.empty() && !inserting_; });
-      built = std::move(building_);
+    if (!save) {
+      slam_->abortMapping();
+      if (const auto active = maps_.active()) {
+        if (auto m = maps_.get(*active)) slam_->localise(m->landmarks, std::nullopt);
+      }
+      return applyLocked(ev::AbortMapping{});
     }
-    if (!save) return applyLocked(ev::AbortMapping{});
-    if (!built || built->empty()) {
-      return makeError(ErrorCode::kConflict, "nothing mapped yet: drive with teleop while mapping");
-    }
+    auto built = slam_->finishMapping();
+    if (!built) return built.error();
     StoredMap m;
     m.meta.id = map_id;
     m.meta.name = map_id;
-    m.obstacles = built->toGrid();
+    m.landmarks = std::move(built->landmarks);
+    m.obstacles = std::move(built->obstacles);
     auto saved = maps_.save(std::move(m));
     if (!saved) return saved.error();
     if (auto st = maps_.activate(map_id); !st) return st.error();
@@ -328,12 +342,9 @@ class AppImpl final : public App, public http::ApiBackend {
     if (!wf_.allows(ev::Start{}) || !traj_) return conflictLocked(ev::Start{});
     MissionRunnerOptions opt;
     opt.goal = *wf_.snapshot().goal;
-    Pose2 mfo;
-    {
-      std::lock_guard pk(pose_mu_);
-      mfo = map_from_odom_;
-    }
-    auto runner = std::make_shared<MissionRunner>(model_, std::make_unique<OdometryLocaliser>(mfo), opt, steady_);
+    opt.limits = limitTableFrom(model_->params().limits);
+    opt.odometry_max_age_s = 4.0 * cfg_.control_period_s;
+    auto runner = std::make_shared<MissionRunner>(model_, std::make_unique<WorkerLocaliser>(*slam_), opt, steady_);
     runner->offerTrajectory(traj_);
     {
       std::lock_guard rk(runner_mu_);
@@ -359,8 +370,21 @@ class AppImpl final : public App, public http::ApiBackend {
       return makeError(ErrorCode::kConflict, "map '" + *map_id + "' is not the active map");
     }
     if (MissionWorkflow_isMoving()) return makeError(ErrorCode::kConflict, "cannot initialise the position while moving");
-    std::lock_guard pk(pose_mu_);
-    map_from_odom_ = pose * last_odom_from_vehicle_.inverse();
+    // The operator's pose first; then a global relocalisation on the active map's landmarks refines
+    // it when it agrees (within 3 m / 0.5 rad). Waits for at most ~2 scans.
+    slam_->setPose(pose);
+    if (!maps_.active()) return okStatus();
+    auto r = slam_->relocalise(0.5);
+    if (!r) {
+      spdlog::info("initPosition: relocalisation unavailable ({}); using the given pose", r.error().message);
+      return okStatus();
+    }
+    const double d = std::hypot(r->x - pose.x, r->y - pose.y);
+    if (d > 3.0 || std::abs(angleDiff(r->theta, pose.theta)) > 0.5) {
+      slam_->setPose(pose);
+      spdlog::warn("initPosition: relocalisation ({:.2f}, {:.2f}) disagrees with the given pose by {:.2f} m; using the given pose",
+                   r->x, r->y, d);
+    }
     return okStatus();
   }
   Status teleop(double v, double phi) override {
@@ -531,24 +555,6 @@ class AppImpl final : public App, public http::ApiBackend {
     }
   }
 
-  // ------------------------------------------------------------------ mapping worker
-  void mappingLoop() {
-    for (;;) {
-      std::unique_lock lk(map_mu_);
-      map_cv_.wait(lk, [this] { return !scan_q_.empty() || workers_stop_; });
-      if (workers_stop_) return;
-      auto [scan, pose] = scan_q_.front();
-      scan_q_.pop_front();
-      inserting_ = true;
-      ObstacleMap* m = building_.get();
-      lk.unlock();
-      if (m) m->insertScan(*scan, pose);  // building_ is only replaced after the queue drains
-      lk.lock();
-      inserting_ = false;
-      map_cv_.notify_all();
-    }
-  }
-
   // ------------------------------------------------------------------ control thread
   void controlLoop() {
     const double dt = cfg_.control_period_s;
@@ -575,6 +581,11 @@ class AppImpl final : public App, public http::ApiBackend {
         if (runner_pending_) runner = std::move(runner_pending_);
       }
       const MissionState ms = mission_state_.load();
+      {
+        const auto& new_scans = sim_->newScans();
+        slam_->post(now, sim_->odometry(), sim_->odometryPose().odom_from_vehicle,
+                    new_scans.empty() ? nullptr : new_scans.back());
+      }
       Command cmd = Command::stop(sim_->trueState().phi);
       std::string new_mode = "idle", new_reason;
       const double stop_at = stop_stamp_.load();
@@ -582,6 +593,7 @@ class AppImpl final : public App, public http::ApiBackend {
         new_mode = "stop", new_reason = "shutdown";
         if (shutdown_since < 0) shutdown_since = now;
       } else if (ms == MissionState::kExecuting && runner) {
+        runner->requestDistribution(hub_->avoidanceWanted());
         const auto& scans = sim_->newScans();
         cmd = runner->tick(dt, sim_->odometry(), sim_->odometryPose(), scans.empty() ? nullptr : scans.back().get());
         const TickTelemetry& tt = runner->lastTelemetry();
@@ -615,7 +627,8 @@ class AppImpl final : public App, public http::ApiBackend {
       }
       sim_->step(cmd, dt);  // the vehicle port of the simulator backend
       if (new_mode != mode || new_reason != reason) mode = new_mode, reason = new_reason, mode_since = now;
-      publish(seq, now, cmd, mode, mode_since, reason, ms, t_start);
+      publish(seq, now, cmd, mode, mode_since, reason, ms, t_start,
+              ms == MissionState::kExecuting && runner ? &runner->lastTelemetry() : nullptr);
       ticks_.fetch_add(1);
       if (shutdown_since >= 0 && (std::abs(sim_->trueState().v) < 0.01 || now - shutdown_since > 3.0)) break;
     }
@@ -627,15 +640,12 @@ class AppImpl final : public App, public http::ApiBackend {
   }
 
   void publish(std::uint64_t seq, double now, const Command& cmd, const std::string& mode, double mode_since,
-               const std::string& reason, MissionState ms, std::chrono::steady_clock::time_point t_start) {
+               const std::string& reason, MissionState /*ms*/, std::chrono::steady_clock::time_point t_start,
+               const TickTelemetry* tt) {
     auto f = std::make_shared<http::TelemetryFrame>();
     const OdometryPose& op = sim_->odometryPose();
-    Pose2 mfo;
-    {
-      std::lock_guard pk(pose_mu_);
-      mfo = map_from_odom_;
-      last_odom_from_vehicle_ = op.odom_from_vehicle;
-    }
+    const SlamEstimate est = slam_->estimate();
+    const Pose2 mfo = est.map_from_odom;
     const VehicleState& truth = sim_->trueState();
     f->seq = seq;
     f->t = now;
@@ -648,8 +658,30 @@ class AppImpl final : public App, public http::ApiBackend {
     f->control_mode = mode;
     f->mode_since = mode_since;
     f->mode_reason = reason;
-    f->position_initialized = true;
-    f->localization_score = 0.0;  // dead reckoning only (no SLAM in bisnavd yet)
+    f->position_initialized = est.initialized;
+    f->localization_score = est.score;
+    if (tt) {
+      f->nominal = Pose2{tt->nominal.x(), tt->nominal.y(), 0.0};  // H*(tau), the flat output point
+      f->planned = tt->desired;
+      std::array<double, 8> sec{};
+      const int n = std::max(1, tt->sector_count);
+      for (int k = 0; k < 8; ++k) {  // 8 display sectors from the runner's sectors (min over each eighth)
+        double d = 1e9;
+        for (int i = k * n / 8; i < std::max(k * n / 8 + 1, (k + 1) * n / 8) && i < n; ++i) d = std::min(d, tt->sectors[static_cast<std::size_t>(i)]);
+        sec[static_cast<std::size_t>(k)] = d;
+      }
+      f->sectors = sec;
+      if (tt->has_distribution) {
+        auto av = std::make_shared<http::AvoidanceView>();
+        const auto& lim = scenario_.vehicle.limits;
+        av->v_cells = tt->dist_v, av->phi_cells = tt->dist_phi;
+        av->v_min = -lim.v_reverse_max, av->v_max = lim.v_max, av->phi_min = -lim.phi_max, av->phi_max = lim.phi_max;
+        av->values.assign(tt->distribution.begin(), tt->distribution.begin() + tt->dist_v * tt->dist_phi);
+        av->desired = tt->desired;
+        av->fused = tt->avoided;
+        f->avoidance = std::move(av);
+      }
+    }
     f->map_id = maps_.active().value_or("");
     f->scan = sim_->latestScan();
     f->scan_is_new = !sim_->newScans().empty();
@@ -659,13 +691,6 @@ class AppImpl final : public App, public http::ApiBackend {
     f->period_ms = cfg_.control_period_s * 1000.0;
     f->missed_ticks = missed_.load();
     f->mission_revision = 0;
-    if (ms == MissionState::kMapping && f->scan_is_new) {
-      std::lock_guard mk(map_mu_);
-      if (mapping_active_ && scan_q_.size() < 32) {
-        scan_q_.emplace_back(f->scan, f->pose);
-        map_cv_.notify_one();
-      }
-    }
     const double tick = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     f->tick_ms = tick * 1000.0;
     tick_s_.add(tick);
@@ -679,15 +704,13 @@ class AppImpl final : public App, public http::ApiBackend {
   void shutdownWorkers() {
     stopping_.store(true);
     {
-      std::lock_guard a(job_mu_), b(map_mu_);
+      std::lock_guard a(job_mu_);
       workers_stop_ = true;
       plan_cancel_.store(true);
     }
     job_cv_.notify_all();
-    map_cv_.notify_all();
     if (control_thread_.joinable()) control_thread_.join();
     if (planner_thread_.joinable()) planner_thread_.join();
-    if (mapping_thread_.joinable()) mapping_thread_.join();
   }
 
   ServerConfig cfg_;
@@ -709,7 +732,7 @@ class AppImpl final : public App, public http::ApiBackend {
   std::shared_ptr<ws::TelemetryHub> hub_;
   std::shared_ptr<http::Listener> listener_;
   std::chrono::steady_clock::time_point t0_;
-  std::thread control_thread_, planner_thread_, mapping_thread_;
+  std::thread control_thread_, planner_thread_;
   std::atomic<bool> stopping_{false};
 
   mutable std::mutex frame_mu_;
@@ -731,9 +754,7 @@ class AppImpl final : public App, public http::ApiBackend {
   std::shared_ptr<MissionRunner> runner_pending_;
   bool runner_clear_ = false;
 
-  std::mutex pose_mu_;
-  Pose2 map_from_odom_;
-  Pose2 last_odom_from_vehicle_;
+  std::unique_ptr<SlamWorker> slam_;  // localisation + mapping (its own thread)
 
   std::mutex job_mu_;
   std::condition_variable job_cv_;
@@ -743,12 +764,6 @@ class AppImpl final : public App, public http::ApiBackend {
   std::shared_ptr<const DistanceField> field_;  // planner thread only
   std::string field_id_;
 
-  std::mutex map_mu_;
-  std::condition_variable map_cv_;
-  std::deque<std::pair<std::shared_ptr<const LaserScan>, Pose2>> scan_q_;
-  std::unique_ptr<ObstacleMap> building_;
-  bool mapping_active_ = false;
-  bool inserting_ = false;
 
   SampleRing tick_s_, jitter_s_, stop_latency_s_;
   std::atomic<std::uint64_t> ticks_{0}, missed_{0};

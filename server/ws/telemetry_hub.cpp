@@ -34,6 +34,8 @@ std::string telemetryMessage(const http::TelemetryFrame& f, const http::MissionV
          {"command", {{"v", f0(f.command.v)}, {"phi", f0(f.command.phi)}}},
          {"controlLaw", {{"mode", f.control_mode}, {"since", f.mode_since}, {"reason", f.mode_reason}}},
          {"nominal", f.nominal ? http::poseJson(*f.nominal) : Json(nullptr)},
+         {"planned", f.planned ? Json{{"v", f0(f.planned->v)}, {"phi", f0(f.planned->phi)}} : Json(nullptr)},
+         {"applied", {{"v", f0(f.command.v)}, {"phi", f0(f.command.phi)}}},
          {"mission",
           {{"state", std::string(mission::stateName(s.state))},
            {"pathId", s.path_id ? Json(*s.path_id) : Json(nullptr)},
@@ -64,6 +66,21 @@ std::string scanMessage(const http::TelemetryFrame& f) {
          {"angleIncrement", sc.angle_increment},
          {"rangeMax", sc.range_max},
          {"ranges", std::move(ranges)}};
+  return j.dump();
+}
+
+std::string avoidanceMessage(const http::TelemetryFrame& f) {
+  const auto& a = *f.avoidance;
+  Json values = Json::array();
+  for (float v : a.values) values.push_back(std::isfinite(v) ? static_cast<double>(v) : 0.0);
+  Json j{{"type", "avoidance"},
+         {"seq", f.seq},
+         {"t", f.t},
+         {"distribution",
+          {{"vCells", a.v_cells}, {"phiCells", a.phi_cells}, {"vMin", a.v_min}, {"vMax", a.v_max},
+           {"phiMin", a.phi_min}, {"phiMax", a.phi_max}, {"values", std::move(values)}}},
+         {"desired", {{"v", f0(a.desired.v)}, {"phi", f0(a.desired.phi)}}},
+         {"fused", {{"v", f0(a.fused.v)}, {"phi", f0(a.fused.phi)}}}};
   return j.dump();
 }
 
@@ -139,11 +156,11 @@ void TelemetryHub::publishLatest() {
   auto tel = std::make_shared<const std::string>(telemetryMessage(*frame, mission));
   std::shared_ptr<const std::string> scan;
   if (frame->scan && frame->scan_is_new) scan = std::make_shared<const std::string>(scanMessage(*frame));
+  bool want_avoid = false;
+  for (const auto& s : sessions) want_avoid = want_avoid || (s->topics() & static_cast<unsigned>(Topic::kAvoidance)) != 0;
+  avoidance_wanted_.store(want_avoid, std::memory_order_relaxed);
   std::shared_ptr<const std::string> avoid;
-  if (!frame->avoidance.is_null()) {
-    avoid = std::make_shared<const std::string>(
-        Json{{"type", "avoidance"}, {"seq", frame->seq}, {"t", frame->t}, {"distribution", frame->avoidance}}.dump());
-  }
+  if (want_avoid && frame->avoidance) avoid = std::make_shared<const std::string>(avoidanceMessage(*frame));
   for (const auto& s : sessions) {
     s->deliver(Topic::kTelemetry, tel, frame->seq);
     if (scan) s->deliver(Topic::kScan, scan, frame->seq);

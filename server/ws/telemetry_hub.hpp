@@ -37,6 +37,9 @@ class TelemetryHub : public std::enable_shared_from_this<TelemetryHub> {
   void broadcastEvent(std::shared_ptr<const std::string> msg);
 
   std::uint64_t framesSerialised() const { return frames_.load(); }
+  // True while at least one session subscribes to the avoidance topic (any thread): the backend
+  // then asks the mission runner for the fused distribution (it costs a grid copy per tick).
+  bool avoidanceWanted() const { return avoidance_wanted_.load(std::memory_order_relaxed); }
 
  private:
   std::vector<std::shared_ptr<WebSocketSession>> snapshotSessions();
@@ -50,10 +53,12 @@ class TelemetryHub : public std::enable_shared_from_this<TelemetryHub> {
   std::uint64_t last_mission_rev_ = ~0ull;  // io thread only
   std::uint64_t last_lease_rev_ = ~0ull;    // io thread only
   std::atomic<std::uint64_t> frames_{0};
+  std::atomic<bool> avoidance_wanted_{false};
 };
 
 // JSON text of the telemetry / scan messages of docs/api.md.
 std::string telemetryMessage(const http::TelemetryFrame& f, const http::MissionView& m);
 std::string scanMessage(const http::TelemetryFrame& f);
+std::string avoidanceMessage(const http::TelemetryFrame& f);  // f.avoidance must be set
 
 }  // namespace bisnav::ws

@@ -29,6 +29,8 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
   void deliver(Topic topic, std::shared_ptr<const std::string> msg, std::uint64_t seq);
 
   const http::Principal& principal() const { return principal_; }
+  // Topic bits (io thread: the hub reads them while fanning out).
+  unsigned topics() const { return topics_; }
 
  private:
   void onAccept(boost::beast::error_code ec);
