@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "server/cli/commands.hpp"
+#include "server/runtime/autonomous_driver.hpp"
 #include "server/runtime/mapping_driver.hpp"
 
 namespace {
@@ -45,6 +46,8 @@ int main(int argc, char** argv) {
   }
   // Issue 4: the "mapping" scenario driver, with `bisnav sim run ... --save-map <file>`.
   if (first == "sim") argc = 1 + bisnav::prepareSimMappingArgs(argc - 1, argv + 1);
+  // Issue 6: the "autonomous" scenario driver (mission runner in simulation).
+  if (first == "sim") bisnav::registerAutonomousDriver();
   for (const auto& c : kCommands) {
     if (c.name == first) return c.run(argc - 1, argv + 1);
   }

@@ -30,3 +30,7 @@ target_link_libraries(bisnavd PRIVATE bisnav_app bisnav_server_config spdlog::sp
 install(TARGETS bisnavd RUNTIME DESTINATION bin)
 add_library(bisnav_mapping_driver STATIC mapping_driver.cpp)
 target_link_libraries(bisnav_mapping_driver PUBLIC bisnav_maps bisnav_scenario bisnav_perception PRIVATE bisnav_warnings)
+# Execution in simulation (issue 6): the "autonomous" scenario driver, SLAM localiser adapter, metrics.
+add_library(bisnav_autonomous_driver STATIC autonomous_driver.cpp slam_localiser.cpp exec_metrics.cpp)
+target_link_libraries(bisnav_autonomous_driver PUBLIC bisnav_mission_runner bisnav_scenario bisnav_maps
+  PRIVATE bisnav_planning bisnav_distance_field bisnav_slam bisnav_perception bisnav_warnings)

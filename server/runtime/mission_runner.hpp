@@ -149,6 +149,9 @@ class MissionRunner {
   const MissionRunnerOptions& options() const { return opt_; }
   std::uint64_t replans() const { return replans_; }
   bool replanPending() const { return replan_pending_; }
+  // The planner could not serve the last request: allow the monitor to request again (after its
+  // cooldown). Control thread only.
+  void replanFailed() { replan_pending_ = false; }
 
  private:
   Command stopCommand(StopReason r, double dt);

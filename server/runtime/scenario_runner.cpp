@@ -78,11 +78,14 @@ void registerScenarioDriver(const std::string& type, ScenarioDriverFactory facto
 // To add a driver: implement ScenarioDriver, then either add an `if (type == "...")` case below
 // (and link its library into bisnav_scenario) or call registerScenarioDriver() before the run.
 Result<ScenarioDriverPtr> makeScenarioDriver(const std::string& type, const DriverContext& ctx) {
+  ScenarioDriverFactory registered;
   {
     std::lock_guard<std::mutex> lock(registryMutex());
     const auto it = registry().find(type);
-    if (it != registry().end()) return it->second(ctx);
+    if (it != registry().end()) registered = it->second;
   }
+  // Called outside the lock: a factory may itself make drivers or run scenarios (autonomous driver).
+  if (registered) return registered(ctx);
   if (type == "manual") {
     return toResult([&]() -> ScenarioDriverPtr {
       return std::make_unique<ManualDriver>(parseManualDriverConfig(ctx.config), ctx.model);

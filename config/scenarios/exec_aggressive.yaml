@@ -1,0 +1,29 @@
+# Issue 6: 40 simulated pedestrians (social force), 50 % aggressive (they ignore the car and cross
+# in front of it), around lane 1, the east aisle and lane 2.
+# Route (all exec_* scenarios): start (5, 9.5) heading east in lane 1, around the east aisle into
+# lane 2, goal (70, 26.5) heading west; map from exec_map_lanes.yaml (built once, cached).
+scenario:
+  name: exec_aggressive
+  world: ../worlds/carpark.yaml
+  vehicle: ../vehicle/cycab.yaml
+  seed: 1
+  duration: 240
+  control_period: 0.05
+  start: {x: 5, y: 9.5, theta_deg: 0}
+  laser: {beams: 361, fov_deg: 180, range_max: 50, period: 0.14, range_sigma: 0.01}
+  odometry: {wheel_speed_sigma: 0.02, scale_left: 1.002, scale_right: 0.998, steer_offset_deg: 0.02, steer_sigma_deg: 0.1}
+  actuators: {speed_tau: 0.3, steer_tau: 0.1, slip_sigma: 0.005}
+  pedestrians:
+    social:
+      - {count: 25, region: [15, 6, 88, 13], speed: 1.3, speed_sigma: 0.2, aggressive_fraction: 0.5, radius: 0.25, cross_ahead: 5}
+      - {count: 15, region: [60, 23, 95, 30], speed: 1.3, speed_sigma: 0.2, aggressive_fraction: 0.5, radius: 0.25, cross_ahead: 5}
+  driver:
+    type: autonomous
+    map_from: exec_map_lanes.yaml
+    goal: {x: 70, y: 26.5, theta_deg: 180}
+    goal_tolerance: {position: 0.3, heading_deg: 10}
+    speed: 1.5
+    localiser: slam
+    filter: gpf
+    prediction: true
+    planner: {budget_s: 5, safety_margin: 0.15, attempts: 3, replan_latency_s: 0.5}

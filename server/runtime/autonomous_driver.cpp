@@ -1,0 +1,443 @@
+// The "autonomous" scenario driver (see autonomous_driver.hpp).
+#include "server/runtime/autonomous_driver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "navigation/core/angle.hpp"
+#include "navigation/core/clock.hpp"
+#include "navigation/kinematics/vehicle_model.hpp"
+#include "navigation/mapping/distance_field.hpp"
+#include "navigation/planning/planner.hpp"
+#include "server/runtime/exec_metrics.hpp"
+#include "server/runtime/map_store.hpp"
+#include "server/runtime/mission_runner.hpp"
+#include "server/runtime/scenario_runner.hpp"
+#include "server/runtime/slam_localiser.hpp"
+#include "server/runtime/yaml_view.hpp"
+
+namespace bisnav {
+namespace {
+
+struct AutoConfig {
+  std::string map_file, map_from;
+  std::optional<YamlView> mapping;
+  Pose2 goal;
+  double pos_tol = 0.3, head_tol = rad(10.0);
+  double speed = 1.5;
+  bool slam = true;
+  SlamFilterType filter = SlamFilterType::kGpf;
+  bool prediction = true, avoidance = true;
+  double budget_s = 5.0, safety_margin = 0.15, replan_latency_s = 0.5;
+  int attempts = 3;
+  double flat_pos = 1.0, flat_head = rad(15.0);
+};
+
+std::string readAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::uint64_t fnv1a(const std::string& s, std::uint64_t h = 1469598103934665603ull) {
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+// The map of a mapping scenario, built once and cached in the temp directory.
+Result<StoredMap> mapFromScenario(const std::string& file, nlohmann::json* info) {
+  auto sc = loadScenarioFile(file);
+  if (!sc) return sc.error();
+  if (sc->driver_type != "mapping")
+    return makeError(ErrorCode::kInvalidArgument, file + ": map_from needs a scenario whose driver type is mapping");
+  const std::uint64_t h = fnv1a(readAll(sc->vehicle_file), fnv1a(readAll(sc->world_file), fnv1a(readAll(file))));
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  const std::string cache =
+      (std::filesystem::temp_directory_path() / ("bisnav-map-" + sc->name + "-" + hex + ".bnmap")).string();
+  (*info)["cache"] = cache;
+  if (std::filesystem::exists(cache)) {
+    auto m = loadMapFile(cache);
+    if (m) {
+      (*info)["built"] = false;
+      return m;
+    }
+  }
+  YAML::Node node = YAML::Clone(sc->driver->node());
+  const std::string tmp = cache + ".part" + std::to_string(::getpid());
+  node["save_map"] = tmp;
+  sc->driver = YamlView(node, std::make_shared<const std::string>(sc->driver->file()), sc->driver->path());
+  auto run = runScenario(*sc, RunOptions{});
+  if (!run) return run.error();
+  if (!(*run).contains("map_saved") || !(*run)["map_saved"].is_string() || (*run)["map_saved"] != tmp)
+    return makeError(ErrorCode::kInternal, file + ": the mapping run did not save its map",
+                     (*run).value("map_saved", nlohmann::json()).dump());
+  std::error_code ec;
+  std::filesystem::rename(tmp, cache, ec);
+  (*info)["built"] = true;
+  (*info)["mapping_localisation"] = (*run)["localisation"];
+  return loadMapFile(ec ? tmp : cache);
+}
+
+class AutonomousDriver final : public ScenarioDriver {
+ public:
+  AutonomousDriver(AutoConfig cfg, const DriverContext& ctx, ScenarioDriverPtr mapping, std::optional<StoredMap> map,
+                   nlohmann::json map_info)
+      : cfg_(std::move(cfg)),
+        model_(ctx.model),
+        seed_(ctx.seed),
+        dt_(ctx.control_period_s),
+        mapping_(std::move(mapping)),
+        map_info_(std::move(map_info)),
+        metrics_(ctx.model->params().limits) {
+    start_in_map_ = ctx.initial_state.pose();
+    if (map) setMap(std::move(*map));
+    phase_ = mapping_ ? Phase::kMapping : Phase::kPlanning;
+  }
+
+  void observeTruth(const DriverTruth& truth) override {
+    truth_ = truth.state;
+    if (mapping_ && phase_ == Phase::kMapping) mapping_->observeTruth(truth);
+  }
+
+  Command tick(const DriverTickInput& in) override {
+    if (phase_ == Phase::kMapping) return tickMapping(in);
+    if (phase_ == Phase::kPlanning) return tickPlanning(in);
+    if (phase_ == Phase::kExecuting) return tickExecuting(in);
+    return Command::stop(in.odometry.phi);
+  }
+
+  bool finished() const override { return phase_ == Phase::kDone; }
+
+  void addTickLog(nlohmann::json& line) const override {
+    line["phase"] = phaseName();
+    if (runner_) {
+      const TickTelemetry& t = runner_->lastTelemetry();
+      line["mode"] = std::string(controlModeName(t.mode));
+      line["est"] = {std::round(t.pose.x * 1e4) / 1e4, std::round(t.pose.y * 1e4) / 1e4,
+                     std::round(t.pose.theta * 1e5) / 1e5};
+      line["tau"] = std::round(t.tau * 1e3) / 1e3;
+      if (t.replan != ReplanReason::kNone) line["replan"] = std::string(replanReasonName(t.replan));
+    }
+  }
+
+  void addMetrics(nlohmann::json& m) const override {
+    m["map"] = map_info_;
+    m["localiser"] = cfg_.slam ? (slam_ ? slam_->name() : "slam") : "odometry";
+    m["prediction"] = cfg_.prediction;
+    m["plan"] = plan_info_;
+    m["replans_failed"] = replans_failed_;
+    m["end_phase"] = phaseName();
+    metrics_.write(m, runner_ ? runner_->replans() : 0, runner_ && runner_->arrived());
+    if (runner_) {
+      const Pose2 p = truth_.pose();
+      m["goal_error"] = {{"position_m", std::hypot(p.x - cfg_.goal.x, p.y - cfg_.goal.y)},
+                         {"heading_deg", deg(std::fabs(angleDiff(p.theta, cfg_.goal.theta)))}};
+    }
+  }
+
+ private:
+  enum class Phase { kMapping, kPlanning, kExecuting, kDone };
+  const char* phaseName() const {
+    switch (phase_) {
+      case Phase::kMapping: return "mapping";
+      case Phase::kPlanning: return "planning";
+      case Phase::kExecuting: return "executing";
+      case Phase::kDone: return "done";
+    }
+    return "?";
+  }
+
+  void setMap(StoredMap map) {
+    map_ = std::move(map);
+    field_ = std::make_shared<const DistanceField>(buildDistanceField(map_.obstacles));
+    overlay_.assign(map_.obstacles.cells.size(), 0);
+  }
+
+  Command tickMapping(const DriverTickInput& in) {
+    const Command c = mapping_->tick(in);
+    if (!mapping_->finished()) return c;
+    // End of the route: save the map (the mapping driver writes it in addMetrics), reload it, and
+    // start from the mapping SLAM's estimate.
+    nlohmann::json mm, line;
+    mapping_->addTickLog(line);
+    mapping_->addMetrics(mm);
+    map_info_["mapping_localisation"] = mm["localisation"];
+    map_info_["mapping_landmarks"] = mm["landmarks"];
+    if (line.contains("slam") && line["slam"].size() == 3)
+      start_in_map_ = Pose2{line["slam"][0].get<double>(), line["slam"][1].get<double>(), line["slam"][2].get<double>()};
+    const std::string saved = mm.value("map_saved", nlohmann::json()).is_string() ? mm["map_saved"].get<std::string>() : "";
+    auto loaded = saved.empty() ? Result<StoredMap>(makeError(ErrorCode::kInternal, "mapping phase saved no map"))
+                                : loadMapFile(saved);
+    if (!saved.empty()) std::filesystem::remove(saved);
+    if (!loaded) {
+      map_info_["error"] = loaded.error().toString();
+      phase_ = Phase::kDone;
+    } else {
+      setMap(std::move(*loaded));
+      phase_ = Phase::kPlanning;
+    }
+    mapping_end_odom_ = in.odometry_pose.odom_from_vehicle;
+    return Command::stop(in.odometry.phi);
+  }
+
+  PlannerOptions plannerOptions() const {
+    PlannerOptions po;
+    const auto& lim = model_->params().limits;
+    po.budget_s = cfg_.budget_s;
+    po.dt = dt_;
+    po.safety_margin_m = cfg_.safety_margin;
+    po.v_max = cfg_.speed;
+    po.v_reverse_max = std::min(lim.v_reverse_max, 0.5 * cfg_.speed);
+    po.a_max = 0.5 * lim.a_max;
+    po.j_max = 0.5 * lim.j_max;
+    po.a_lat_max = 0.5 * lim.a_lat_max;
+    po.phi_rate_max = 0.8 * lim.phi_rate_max;
+    return po;
+  }
+
+  Command tickPlanning(const DriverTickInput& in) {
+    // Wait until the car stands still (after a mapping phase), then plan from the start.
+    const double v = in.odometry.vRear();
+    if (std::fabs(v) > 0.02) return Command::stop(in.odometry.phi);
+    const Pose2 start = start_in_map_ * (mapping_ ? mapping_end_odom_.inverse() * in.odometry_pose.odom_from_vehicle
+                                                  : in.odometry_pose.odom_from_vehicle);
+    VehicleState s;
+    s.x = start.x, s.y = start.y, s.theta = start.theta, s.phi = in.odometry.phi;
+    const Planner planner(model_, field_, plannerOptions());
+    PlanResult r;
+    for (int a = 0; a < cfg_.attempts; ++a) {
+      PlanRequest req;
+      req.start = s;
+      req.goal = cfg_.goal;
+      req.seed = seed_ + 1000u * static_cast<std::uint64_t>(a);
+      r = planner.plan(req);
+      plan_info_ = {{"status", std::string(planStatusName(r.status))}, {"message", r.message}, {"attempts", a + 1},
+                    {"time_ms", r.time_ms}, {"length_m", r.length_m}, {"cusps", r.cusps},
+                    {"duration_s", r.trajectory.duration()}, {"stage", r.stage}, {"min_clearance_m", r.min_clearance_m}};
+      if (r.status == PlanStatus::kExact) break;
+    }
+    if (r.status != PlanStatus::kExact) {
+      phase_ = Phase::kDone;
+      return Command::stop(in.odometry.phi);
+    }
+    startRunner(in, start, std::make_shared<Trajectory>(std::move(r.trajectory)));
+    phase_ = Phase::kExecuting;
+    return tickExecuting(in);
+  }
+
+  void startRunner(const DriverTickInput& in, const Pose2& start, std::shared_ptr<const Trajectory> traj) {
+    MissionRunnerOptions opt;
+    opt.goal = cfg_.goal;
+    opt.goal_position_tol_m = cfg_.pos_tol;
+    opt.goal_heading_tol_rad = cfg_.head_tol;
+    opt.use_avoidance = cfg_.avoidance;
+    opt.limits = limitTableFrom(model_->params().limits);
+    opt.selector.flat_dist_out = cfg_.flat_pos;
+    opt.selector.flat_dist_in = 0.5 * cfg_.flat_pos;
+    opt.selector.flat_heading_out = cfg_.flat_head;
+    opt.selector.flat_heading_in = 0.5 * cfg_.flat_head;
+    opt.odometry_max_age_s = 4.0 * dt_;
+    const Pose2 map_from_odom = start * in.odometry_pose.odom_from_vehicle.inverse();
+    std::unique_ptr<Localiser> loc;
+    if (cfg_.slam) {
+      SlamLocaliserOptions so;
+      so.filter = cfg_.filter;
+      auto sl = std::make_unique<SlamLocaliser>(model_, map_.landmarks, start, so);
+      slam_ = sl.get();
+      loc = std::move(sl);
+    } else {
+      loc = std::make_unique<OdometryLocaliser>(map_from_odom);
+    }
+    clock_.set(in.t);
+    runner_ = std::make_unique<MissionRunner>(model_, std::move(loc), opt, clock_,
+                                              [this](const ReplanRequest& r) { pending_ = r; });
+    runner_->setPrediction(cfg_.prediction);
+    trajectories_.push_back(traj);
+    runner_->offerTrajectory(std::move(traj));
+    exec_t0_ = in.t;
+    metrics_.reserve(static_cast<std::size_t>(4000.0 / dt_));
+  }
+
+  void recordScan(const LaserScan& scan, const Pose2& map_from_vehicle) {
+    // Cells hit by this scan (for replans): a counter per cell that decays per scan.
+    const GridGeometry& g = map_.obstacles.geometry;
+    const Pose2 map_from_laser = map_from_vehicle * scan.vehicle_from_laser;
+    for (auto& c : overlay_) c = static_cast<std::uint8_t>(c > 0 ? c - 1 : 0);
+    for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+      const double r = scan.ranges[i];
+      if (!std::isfinite(r) || r > 15.0 || r < 0.1) continue;
+      const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+      const Vec2 p = map_from_laser * Vec2(r * std::cos(a), r * std::sin(a));
+      const int c = g.col(p.x()), rr = g.row(p.y());
+      if (g.contains(c, rr)) overlay_[g.index(c, rr)] = static_cast<std::uint8_t>(std::min(60, overlay_[g.index(c, rr)] + 8));
+    }
+  }
+
+  void replan(const ReplanRequest& req, const Pose2& pose) {
+    OccupancyGrid grid = map_.obstacles;
+    const GridGeometry& g = grid.geometry;
+    for (std::size_t k = 0; k < grid.cells.size(); ++k)
+      if (overlay_[k] >= 12) grid.cells[k] = OccupancyGrid::kOccupied;  // seen in >= 2 recent scans
+    // Never block the car's own place (a pedestrian next to it must not make the start invalid).
+    const double clear_r = 1.6;
+    for (int r = g.row(pose.y - clear_r); r <= g.row(pose.y + clear_r); ++r)
+      for (int c = g.col(pose.x - clear_r); c <= g.col(pose.x + clear_r); ++c)
+        if (g.contains(c, r) && (g.cellCentre(c, r) - Vec2(pose.x, pose.y)).norm() < clear_r &&
+            map_.obstacles.cells[g.index(c, r)] != OccupancyGrid::kOccupied)
+          grid.cells[g.index(c, r)] = map_.obstacles.cells[g.index(c, r)];
+    auto field = std::make_shared<const DistanceField>(buildDistanceField(grid));
+    const Planner planner(model_, field, plannerOptions());
+    PlanRequest pr;
+    pr.start = req.from;
+    pr.goal = req.goal;
+    pr.seed = seed_ + 7919u * req.sequence;
+    const PlanResult r = planner.plan(pr);
+    nlohmann::json info = {{"t", req.t}, {"reason", std::string(replanReasonName(req.reason))},
+                           {"status", std::string(planStatusName(r.status))}, {"length_m", r.length_m}};
+    replan_log_.push_back(info);
+    if (r.status == PlanStatus::kExact) {
+      ready_ = std::make_shared<Trajectory>(r.trajectory);
+      ready_t_ = req.t + cfg_.replan_latency_s;
+    } else {
+      ++replans_failed_;
+      runner_->replanFailed();
+    }
+  }
+
+  Command tickExecuting(const DriverTickInput& in) {
+    if (slam_) slam_->correct(in.t, in.odometry, in.odometry_pose, in.scan);
+    if (ready_ && in.t >= ready_t_ - 1e-9) {
+      trajectories_.push_back(ready_);
+      runner_->offerTrajectory(std::move(ready_));
+      ready_.reset();
+    }
+    clock_.set(in.t);
+    const Command cmd = runner_->tick(in.dt, in.odometry, in.odometry_pose, in.scan);
+    const TickTelemetry& tel = runner_->lastTelemetry();
+    if (in.scan) recordScan(*in.scan, tel.pose);
+    const Trajectory* traj = nullptr;
+    for (const auto& tr : trajectories_)
+      if (tr->id == tel.trajectory_id) traj = tr.get();
+    if (!traj && !trajectories_.empty()) traj = trajectories_.back().get();
+    metrics_.add(in.t - exec_t0_, in.dt, truth_, tel, traj, slam_ ? slam_->lastCorrectionUs() : 0.0);
+    if (pending_) {
+      const ReplanRequest r = *pending_;
+      pending_.reset();
+      replan(r, tel.pose);
+    }
+    if (runner_->arrived()) {
+      if (std::fabs(truth_.v) < 0.02 || ++arrived_ticks_ > static_cast<int>(3.0 / dt_)) phase_ = Phase::kDone;
+    }
+    return cmd;
+  }
+
+  AutoConfig cfg_;
+  std::shared_ptr<const VehicleModel> model_;
+  std::uint64_t seed_;
+  double dt_;
+  ScenarioDriverPtr mapping_;
+  nlohmann::json map_info_, plan_info_ = nlohmann::json::object();
+  nlohmann::json replan_log_ = nlohmann::json::array();
+  StoredMap map_;
+  std::shared_ptr<const DistanceField> field_;
+  std::vector<std::uint8_t> overlay_;
+  Pose2 start_in_map_, mapping_end_odom_;
+  Phase phase_ = Phase::kPlanning;
+  VehicleState truth_;
+  ManualClock clock_;
+  std::unique_ptr<MissionRunner> runner_;
+  SlamLocaliser* slam_ = nullptr;
+  std::vector<std::shared_ptr<const Trajectory>> trajectories_;
+  std::optional<ReplanRequest> pending_;
+  std::shared_ptr<const Trajectory> ready_;
+  double ready_t_ = 0.0, exec_t0_ = 0.0;
+  int arrived_ticks_ = 0;
+  std::size_t replans_failed_ = 0;
+  ExecMetrics metrics_;
+};
+
+Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
+  AutoConfig cfg;
+  std::optional<StoredMap> map;
+  nlohmann::json info = nlohmann::json::object();
+  ScenarioDriverPtr mapping;
+  auto parsed = toResult([&]() -> bool {
+    const YamlView& b = ctx.config;
+    b.rejectUnknown({"type", "map", "map_from", "mapping", "goal", "goal_tolerance", "speed", "localiser", "filter",
+                     "prediction", "avoidance", "planner", "selector"});
+    const int sources = (b.has("map") ? 1 : 0) + (b.has("map_from") ? 1 : 0) + (b.has("mapping") ? 1 : 0);
+    if (sources != 1) b.fail("map", "give exactly one map source: map (saved file), map_from (mapping scenario) or mapping (phase)");
+    if (b.has("map")) cfg.map_file = resolvePath(ctx.scenario_dir, b.string("map"));
+    if (b.has("map_from")) cfg.map_from = resolvePath(ctx.scenario_dir, b.string("map_from"));
+    if (b.has("mapping")) cfg.mapping = b.child("mapping");
+    const YamlView g = b.child("goal");
+    g.rejectUnknown({"x", "y", "theta_deg"});
+    cfg.goal = Pose2{g.number("x", -1e5, 1e5), g.number("y", -1e5, 1e5), rad(g.number("theta_deg", 0.0, -360.0, 360.0))};
+    if (auto t = b.optional("goal_tolerance")) {
+      t->rejectUnknown({"position", "heading_deg"});
+      cfg.pos_tol = t->number("position", 0.3, 0.01, 10.0);
+      cfg.head_tol = rad(t->number("heading_deg", 10.0, 0.1, 180.0));
+    }
+    cfg.speed = b.number("speed", 1.5, 0.1, ctx.model->params().limits.v_max);
+    cfg.slam = b.oneOf("localiser", "slam", {"slam", "odometry"}) == "slam";
+    cfg.filter = b.oneOf("filter", "gpf", {"gpf", "ekf"}) == "ekf" ? SlamFilterType::kEkf : SlamFilterType::kGpf;
+    cfg.prediction = b.boolean("prediction", true);
+    cfg.avoidance = b.boolean("avoidance", true);
+    if (auto p = b.optional("planner")) {
+      p->rejectUnknown({"budget_s", "safety_margin", "attempts", "replan_latency_s"});
+      cfg.budget_s = p->number("budget_s", 5.0, 0.05, 120.0);
+      cfg.safety_margin = p->number("safety_margin", 0.15, 0.0, 2.0);
+      cfg.attempts = p->integer("attempts", 3, 1, 20);
+      cfg.replan_latency_s = p->number("replan_latency_s", 0.5, 0.0, 30.0);
+    }
+    if (auto s = b.optional("selector")) {
+      s->rejectUnknown({"flat_position_m", "flat_heading_deg"});
+      cfg.flat_pos = s->number("flat_position_m", 1.0, 0.05, 10.0);
+      cfg.flat_head = rad(s->number("flat_heading_deg", 15.0, 1.0, 90.0));
+    }
+    if (cfg.mapping) {
+      YAML::Node node = YAML::Clone(cfg.mapping->node());
+      node["type"] = "mapping";
+      node["save_map"] = (std::filesystem::temp_directory_path() /
+                          ("bisnav-phase-" + std::to_string(::getpid()) + "-" + std::to_string(ctx.seed) + ".bnmap"))
+                             .string();
+      const YamlView mb(node, std::make_shared<const std::string>(cfg.mapping->file()), cfg.mapping->path());
+      const DriverContext mctx{mb, ctx.model, ctx.world, ctx.initial_state, ctx.control_period_s, ctx.seed, ctx.scenario_dir};
+      auto d = makeScenarioDriver("mapping", mctx);
+      if (!d) b.fail("mapping", d.error().message);
+      mapping = std::move(*d);
+    }
+    return true;
+  });
+  if (!parsed) return parsed.error();
+  if (!cfg.map_file.empty()) {
+    auto m = loadMapFile(cfg.map_file);
+    if (!m) return makeError(ErrorCode::kInvalidArgument, ctx.config.where() + ": driver.map: " + m.error().toString());
+    info["file"] = cfg.map_file;
+    map = std::move(*m);
+  } else if (!cfg.map_from.empty()) {
+    auto m = mapFromScenario(cfg.map_from, &info);
+    if (!m) return makeError(m.error().code, ctx.config.where() + ": driver.map_from: " + m.error().toString());
+    info["from"] = cfg.map_from;
+    map = std::move(*m);
+  } else {
+    info["phase"] = true;
+  }
+  return ScenarioDriverPtr(std::make_unique<AutonomousDriver>(std::move(cfg), ctx, std::move(mapping), std::move(map), std::move(info)));
+}
+
+}  // namespace
+
+void registerAutonomousDriver() { registerScenarioDriver("autonomous", makeAutonomousDriver); }
+
+}  // namespace bisnav
