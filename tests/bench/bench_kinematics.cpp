@@ -13,8 +13,9 @@ std::shared_ptr<const bisnav::VehicleModel> model(double k) {
   return *bisnav::VehicleModel::create(p);
 }
 
-void BM_FlatLookupGeneral(benchmark::State& st) {
-  auto m = model(-0.5);
+// Sweeps phi over [-0.45, 0.45] so that the table lookups are not all served from one cache line.
+void flatLookup(benchmark::State& st, double k) {
+  auto m = model(k);
   double phi = -0.45, acc = 0.0;
   for (auto _ : st) {
     acc += m->flat(phi).kappa;
@@ -23,18 +24,9 @@ void BM_FlatLookupGeneral(benchmark::State& st) {
   }
   benchmark::DoNotOptimize(acc);
 }
+void BM_FlatLookupGeneral(benchmark::State& st) { flatLookup(st, -0.5); }     // table
+void BM_FlatLookupSymmetric(benchmark::State& st) { flatLookup(st, -1.0); }   // closed form
 BENCHMARK(BM_FlatLookupGeneral);
-
-void BM_FlatLookupSymmetric(benchmark::State& st) {
-  auto m = model(-1.0);
-  double phi = -0.45, acc = 0.0;
-  for (auto _ : st) {
-    acc += m->flat(phi).kappa;
-    phi += 0.0007;
-    if (phi > 0.45) phi = -0.45;
-  }
-  benchmark::DoNotOptimize(acc);
-}
 BENCHMARK(BM_FlatLookupSymmetric);
 
 void BM_FlatExactQuadrature(benchmark::State& st) {  // the baseline the table replaces
