@@ -1,5 +1,5 @@
 # Issue 4 target run: a ~10-minute mapping drive of the default car park. The operator drives the
-# route of carpark_mapping_drive.yaml at 1.0 m/s while SLAM (GPF, EKF side by side) and the
+# route of carpark_mapping_drive.yaml at 0.95 m/s (>= 600 s) while SLAM (GPF, EKF side by side) and the
 # obstacle map run on the simulated laser and odometry only.
 #   bisnav sim run config/scenarios/carpark_slam_mapping.yaml --json [--save-map /tmp/carpark.bnmap]
 scenario:
@@ -16,7 +16,7 @@ scenario:
   driver:
     type: mapping
     route_from: carpark_mapping_drive.yaml
-    speed: 1.0
+    speed: 0.95
     filter: gpf
     compare_ekf: true
     resolution: 0.05

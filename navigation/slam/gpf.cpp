@@ -243,6 +243,7 @@ void GeometricProjectionFilter::loadMap(const LandmarkMap& map) {
     l.obs_var_sum = 0.5 * ml.cov.trace() * l.seen * l.seen;
     l.confirmed = true;
   }
+  rebuildConstraints();
 }
 
 }  // namespace bisnav

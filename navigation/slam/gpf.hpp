@@ -40,6 +40,8 @@ class GeometricProjectionFilter final : public LandmarkSlam {
     cov_ = cov;
   }
   LandmarkMap map() const override;
+  // Replaces the map; the pair and triplet constraints are rebuilt from its geometry and
+  // covariances (nearest neighbours within sensor_range_m), so mapping can continue on it.
   void loadMap(const LandmarkMap& map) override;
 
   // Introspection for tests and benchmarks.
@@ -71,6 +73,8 @@ class GeometricProjectionFilter final : public LandmarkSlam {
   void filterConstraints(const std::vector<int>& slots, const std::vector<LandmarkObservation>& obs,
                          const std::vector<int>& obs_of_slot);
   void project(const std::vector<int>& slots);
+  std::uint32_t newConstraint(int a, int b, int c, double m, double v);
+  void rebuildConstraints();
   void kalman(std::uint32_t ci, double z, double r, bool angle);
   double landmarkVar(const Landmark& l) const;
   std::vector<MapLandmark> candidates(std::vector<int>& slot_of_candidate) const;

@@ -33,6 +33,68 @@ void GeometricProjectionFilter::kalman(std::uint32_t ci, double z, double r, boo
   c.v = (1.0 - K) * c.v;
 }
 
+std::uint32_t GeometricProjectionFilter::newConstraint(int a, int b, int c, double m, double v) {
+  std::uint32_t ci;
+  const Constraint con{a, b, c, m, v, true};
+  if (!free_cons_.empty()) {
+    ci = free_cons_.back();
+    free_cons_.pop_back();
+    cons_[ci] = con;
+  } else {
+    ci = static_cast<std::uint32_t>(cons_.size());
+    cons_.push_back(con);
+  }
+  lms_[static_cast<std::size_t>(a)].constraints.push_back(ci);
+  lms_[static_cast<std::size_t>(b)].constraints.push_back(ci);
+  if (c >= 0) lms_[static_cast<std::size_t>(c)].constraints.push_back(ci);
+  return ci;
+}
+
+void GeometricProjectionFilter::rebuildConstraints() {
+  // Constraints of a loaded map: the same neighbourhoods as filterConstraints() (nearest
+  // neighbours within the sensor range), means from the map geometry, variances from the map
+  // covariances, so that mapping can continue on it and its geometry stays stiff.
+  const std::size_t n = lms_.size();
+  std::vector<std::pair<double, std::size_t>> nb;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!lms_[i].alive) continue;
+    nb.clear();
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i || !lms_[j].alive) continue;
+      const double d = (lms_[i].p - lms_[j].p).norm();
+      if (d < opt_.sensor_range_m) nb.emplace_back(d, j);
+    }
+    std::sort(nb.begin(), nb.end());
+    const double vi = landmarkVar(lms_[i]);
+    const std::size_t kp = std::min<std::size_t>(nb.size(), static_cast<std::size_t>(opt_.neighbours_pairs));
+    for (std::size_t q = 0; q < kp; ++q) {
+      const int a = static_cast<int>(i), b = static_cast<int>(nb[q].second);
+      const std::uint64_t key = pairKey(a, b);
+      if (pairs_.count(key)) continue;
+      pairs_[key] = newConstraint(std::min(a, b), std::max(a, b), -1, nb[q].first,
+                                  vi + landmarkVar(lms_[nb[q].second]));
+    }
+    std::vector<std::size_t> arms;
+    for (const auto& [d, j] : nb) {
+      if (d < opt_.min_triplet_arm_m) continue;
+      arms.push_back(j);
+      if (static_cast<int>(arms.size()) >= opt_.neighbours_triplets) break;
+    }
+    for (std::size_t p = 0; p < arms.size(); ++p)
+      for (std::size_t q = p + 1; q < arms.size(); ++q) {
+        std::size_t j = arms[p], k = arms[q];
+        if (j > k) std::swap(j, k);
+        const int a = static_cast<int>(i), b = static_cast<int>(j), c = static_cast<int>(k);
+        const std::uint64_t key = tripletKey(a, b, c);
+        if (triplets_.count(key)) continue;
+        const Vec2 &pa = lms_[i].p, &pb = lms_[j].p, &pc = lms_[k].p;
+        const double r = (vi + landmarkVar(lms_[j])) / (pa - pb).squaredNorm() +
+                         (vi + landmarkVar(lms_[k])) / (pa - pc).squaredNorm();
+        triplets_[key] = newConstraint(a, b, c, orientedAngle(pa, pb, pc), r);
+      }
+  }
+}
+
 void GeometricProjectionFilter::filterConstraints(const std::vector<int>& slots,
                                                   const std::vector<LandmarkObservation>& obs,
                                                   const std::vector<int>& slot_of_obs) {
@@ -51,22 +113,6 @@ void GeometricProjectionFilter::filterConstraints(const std::vector<int>& slots,
   (void)slots;
   const std::size_t n = seen.size();
   if (n < 2) return;
-  auto newConstraint = [&](int a, int b, int c, double m, double v) {
-    std::uint32_t ci;
-    Constraint con{a, b, c, m, v, true};
-    if (!free_cons_.empty()) {
-      ci = free_cons_.back();
-      free_cons_.pop_back();
-      cons_[ci] = con;
-    } else {
-      ci = static_cast<std::uint32_t>(cons_.size());
-      cons_.push_back(con);
-    }
-    lms_[static_cast<std::size_t>(a)].constraints.push_back(ci);
-    lms_[static_cast<std::size_t>(b)].constraints.push_back(ci);
-    if (c >= 0) lms_[static_cast<std::size_t>(c)].constraints.push_back(ci);
-    return ci;
-  };
   std::unordered_set<std::uint64_t> done_pairs;
   std::vector<std::pair<double, std::size_t>> nb;
   for (std::size_t i = 0; i < n; ++i) {

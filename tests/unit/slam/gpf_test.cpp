@@ -149,6 +149,63 @@ TEST(Slam, LocalisationModeFreezesMapAndRelocalises) {
   }
 }
 
+// The execution and server engineers localise on a SAVED map: a fresh filter, loadMap(), global
+// relocalisation from one scan, then tracking in localisation mode over the rest of the drive.
+// loadMap() also rebuilds the pair/triplet constraints, so mapping can continue on the loaded map.
+TEST(Gpf, RelocalisesAndTracksOnALoadedMap) {
+  const auto lms = test::randomLandmarks(40, 40, 30, 5);
+  const auto steps = test::ellipseDrive(lms, 14, 9, 240, 15.0, 0.02, 0.03, 12);
+  GeometricProjectionFilter mapper;
+  run(mapper, lms, steps);
+  const LandmarkMap saved = mapper.map();
+  ASSERT_GE(saved.landmarks.size(), 20u);
+
+  GeometricProjectionFilter loc;
+  loc.reset({-40, 30, 2.0});  // an arbitrary, wrong pose
+  loc.loadMap(saved);
+  EXPECT_GT(loc.pairCount(), saved.landmarks.size());
+  EXPECT_GT(loc.tripletCount(), 0u);
+  EXPECT_LT(loc.maxResidual(), 1e-6);  // the rebuilt constraints are the map geometry
+  loc.setMode(SlamMode::kLocalisation);
+  const std::size_t k0 = 60;
+  const auto r = loc.relocalise(steps[k0].obs);
+  ASSERT_TRUE(r.ok()) << r.error().toString();
+  EXPECT_LT((r->map_from_vehicle.translation() - steps[k0].truth.translation()).norm(), 0.1);
+  EXPECT_GT(r->quality, 0.5);
+  double err_max = 0, th_max = 0, q_sum = 0;
+  int q_n = 0;
+  for (std::size_t k = k0 + 1; k < steps.size(); ++k) {
+    loc.predict(steps[k].odom_delta, odometryCovariance(steps[k].odom_delta, OdometryNoise{}));
+    const auto u = loc.update(steps[k].obs);
+    EXPECT_EQ(u.added, 0);
+    if (!steps[k].obs.empty()) {
+      q_sum += u.quality;
+      ++q_n;
+    }
+    err_max = std::max(err_max, (loc.pose().translation() - steps[k].truth.translation()).norm());
+    th_max = std::max(th_max, std::abs(angleDiff(loc.pose().theta, steps[k].truth.theta)));
+  }
+  EXPECT_LT(err_max, 0.10);
+  EXPECT_LT(th_max, rad(2.0));
+  EXPECT_GT(q_sum / std::max(1, q_n), 0.6) << "mean tracking quality";
+  EXPECT_EQ(loc.map().landmarks.size(), saved.landmarks.size());
+
+  // Mapping mode on the loaded map: a second lap keeps the map (no duplicates, small change).
+  GeometricProjectionFilter again;
+  again.reset(steps.front().truth);
+  again.loadMap(saved);
+  for (std::size_t k = 1; k < steps.size(); ++k) {
+    again.predict(steps[k].odom_delta, odometryCovariance(steps[k].odom_delta, OdometryNoise{}));
+    again.update(steps[k].obs);
+  }
+  const LandmarkMap m2 = again.map();
+  EXPECT_LE(m2.landmarks.size(), saved.landmarks.size() + 2);
+  double moved_max = 0;
+  for (const auto& l : saved.landmarks)
+    if (const MapLandmark* l2 = m2.find(l.id)) moved_max = std::max(moved_max, (l2->p - l.p).norm());
+  EXPECT_LT(moved_max, 0.10);
+}
+
 TEST(Slam, RelocalisationRefusesTooFewLandmarks) {
   GeometricProjectionFilter gpf;
   LandmarkMap m;
