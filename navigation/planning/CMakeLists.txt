@@ -5,7 +5,8 @@ add_library(bisnav_planning
   footprint_checker.cpp
   local_planner.cpp
   reachability.cpp
-  search.cpp
+  rs_search.cpp
+  cc_path.cpp
   speed_profile.cpp
   planner.cpp
   rs_baseline.cpp)

@@ -10,9 +10,9 @@ LocalPlanner::LocalPlanner(const VehicleModel& model, const FootprintChecker& ch
     : model_(model), checker_(checker) {
   kappa_max_ = o.kappa_margin * model.kappaMax();
   const double phi_rate = o.phi_rate_max > 0 ? o.phi_rate_max : model.params().limits.phi_rate_max;
-  // Bound on d kappa / d s from phi_dot_max at a crawling speed of 0.1 m/s (issue 5, deliverable 1);
+  // Bound on d kappa / d s from phi_dot_max at the planned transition speed PlannerOptions::sharpness_speed_mps (issue 5, deliverable 1);
   // the speed profile then slows down wherever kappa changes quickly.
-  dkappa_max_ = model.flat(0.0).dkappa * phi_rate / 0.1;
+  dkappa_max_ = model.flat(0.0).dkappa * phi_rate / std::max(o.sharpness_speed_mps, 1e-3);
   step_ = std::clamp(o.check_step_m, 0.005, 0.05);
   margin_ = o.safety_margin_m;
   allow_reverse_ = o.allow_reverse;

@@ -6,17 +6,18 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "navigation/planning/internal/local_planner.hpp"
 #include "navigation/planning/internal/reachability.hpp"
+#include "navigation/planning/internal/rs_search.hpp"
+#include "navigation/planning/cc_path.hpp"
 #include "navigation/planning/speed_profile.hpp"
 
 namespace bisnav {
 
 using planning_internal::LocalPlanner;
-using planning_internal::LocalSegment;
-using planning_internal::SearchContext;
 
 std::string_view planStatusName(PlanStatus s) {
   switch (s) {
@@ -43,23 +44,6 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0) {
   char buf[200];
   std::snprintf(buf, sizeof buf, f, a, b, c);
   return buf;
-}
-
-// Point at arc length u along a polyline of holonomic configurations (kappa = 0).
-FlatConfig alongPolyline(const std::vector<FlatConfig>& poly, const std::vector<double>& cum, double u) {
-  const std::size_t n = poly.size();
-  if (u <= 0) return poly.front();
-  if (u >= cum.back()) return poly.back();
-  const std::size_t i = static_cast<std::size_t>(std::upper_bound(cum.begin(), cum.end(), u) - cum.begin()) - 1;
-  const std::size_t k = std::min(i, n - 2);
-  const double len = cum[k + 1] - cum[k], t = len > 0 ? (u - cum[k]) / len : 0.0;
-  const FlatConfig &a = poly[k], &b = poly[k + 1];
-  return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), wrapAngle(a.tau + t * angleDiff(b.tau, a.tau)),
-          a.kappa + t * (b.kappa - a.kappa)};
-}
-
-double holoDist(const FlatConfig& a, const FlatConfig& b, double radius) {
-  return std::hypot(b.x - a.x, b.y - a.y) + radius * std::abs(angleDiff(b.tau, a.tau));
 }
 
 }  // namespace
@@ -130,165 +114,124 @@ PlanResult Planner::plan(const PlanRequest& req) const {
                     fmt("goal unreachable: no free corridor of width %.2f m joins start and goal", 2 * r_in));
   }
 
+  // ---- Step 1 + 2 + 3: RS topology, shortcuts, continuous-curvature realisation ---------------
+  // Stages are budgeted by iteration counts (deterministic for a seed); the overall budget and the
+  // cancel flag are a hard stop only (-> TIMEOUT / CANCELLED, never a different path).
   std::mt19937_64 rng(req.seed * 0x9E3779B97F4A7C15ULL + 0x1234567ULL);
-  double sub_deadline = deadline;
-  SearchContext ctx;
-  ctx.lp = &lp;
-  ctx.rng = &rng;
-  ctx.lo = g.origin;
-  ctx.hi = Vec2(gx1, gy1);
-  ctx.stop = [&] { return cancelled() || clock.now() > std::min(deadline, sub_deadline); };
-  auto timeLeft = [&] { return deadline - clock.now(); };
-
-  // ---- Step 1+2: holonomic path, approximation by subdivision --------------------------------
-  // approx(a, b) of §6.1 step 2 along a polyline of configurations: keep SM(G(a), G(b)) if it is
-  // admissible and collision-free, else split at the middle; below min_subdivision_m the section
-  // stalls and is repaired by the flat-space search (§6.2 mitigation). Appends nodes to `out`
-  // (whose last node is G(0)).
-  auto approximate = [&](const std::vector<FlatConfig>& poly, const std::vector<double>& cum,
-                         std::vector<FlatConfig>& out, int* repairs) {
-    std::vector<std::pair<double, double>> todo{{0.0, cum.back()}};
-    while (!todo.empty()) {
-      if (ctx.stop()) return false;
-      auto [a, b] = todo.back();
-      todo.pop_back();
-      const FlatConfig qa = out.back(), qb = alongPolyline(poly, cum, b);
-      if (lp.connect(qa, qb)) { out.push_back(qb); continue; }
-      if (b - a > options_.min_subdivision_m) {
-        const double mid = 0.5 * (a + b);
-        todo.push_back({mid, b});
-        todo.push_back({a, mid});
-        continue;
-      }
-      // Stall (§6.2 caution: e.g. a curvature jump or a lateral move of the step-1 path). First
-      // skip ahead / back off along the same path: a longer local path absorbs the jump.
-      bool bridged = false;
-      for (int back = 0; back <= 3 && !bridged; ++back) {
-        if (out.size() < static_cast<std::size_t>(back) + 1) break;
-        const FlatConfig from = out[out.size() - 1 - static_cast<std::size_t>(back)];
-        for (double d : {0.3, 0.7, 1.2, 2.0, 3.0, 4.5}) {
-          const double b2 = std::min(cum.back(), b + d);
-          if (!lp.connect(from, alongPolyline(poly, cum, b2))) { if (b2 >= cum.back()) break; continue; }
-          out.resize(out.size() - static_cast<std::size_t>(back));
-          out.push_back(alongPolyline(poly, cum, b2));
-          while (!todo.empty() && todo.back().second <= b2) todo.pop_back();
-          if (!todo.empty()) todo.back().first = b2;
-          bridged = true;
-          break;
-        }
-      }
-      if (bridged) continue;
-      if (++*repairs > 6) return false;
-      double b2 = std::min(cum.back(), b + 1.5);
-      while (!todo.empty() && todo.back().second <= b2) todo.pop_back();
-      if (!todo.empty()) todo.back().first = b2; else b2 = cum.back();
-      const FlatConfig qb2 = alongPolyline(poly, cum, b2);
-      const double saved = sub_deadline;
-      sub_deadline = clock.now() + 0.25 * timeLeft();
-      std::vector<FlatConfig> rep = planning_internal::flatSearch(ctx, qa, qb2);
-      sub_deadline = saved;
-      if (rep.size() < 2) return false;
-      out.insert(out.end(), rep.begin() + 1, rep.end());
+  auto hardStop = [&] { return cancelled() || clock.now() > deadline; };
+  const double kmax = lp.kappaMax();
+  const double rho = std::max(1.0, options_.rs_radius_factor) / kmax;
+  CcOptions cco;
+  cco.kappa_max = kmax;
+  cco.sigma_max = lp.dkappaMax();
+  cco.word_kappa = 1.0 / rho;
+  cco.step = std::clamp(options_.cc_step_m, 0.002, 0.05);
+  const std::size_t check_every = std::max<std::size_t>(
+      1, static_cast<std::size_t>(lp.step() / (cco.step * (1.0 + lp.radius() * kmax))));
+  std::vector<FlatPoint> path;
+  double min_c = 1e300;
+  int collided = 0;
+  // Realise a waypoint chain (consecutive pairs joined by RS words) as one curvature-continuous
+  // path: greedy groups of consecutive words, each realised between its pinned end configurations
+  // (the RS waypoint; kappa = the RS curvature there when both sides agree, else 0). A group whose
+  // realisation does not converge or collides grows by one word (more freedom, a different shape).
+  auto realise = [&](const std::vector<FlatConfig>& wps) {
+    const std::size_t n = wps.size() - 1;
+    std::vector<std::vector<CurvatureSegment>> words(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      FlatConfig a = wps[i], b = wps[i + 1];
+      a.kappa = 0.0;
+      b.kappa = 0.0;
+      words[i] = planning_internal::rsWord(a, b, rho);
+      if (!options_.allow_reverse)
+        for (const CurvatureSegment& c : words[i]) if (c.dir < 0) return false;
     }
+    std::vector<FlatConfig> pin = wps;
+    pin.front() = qs;
+    pin.back() = qg;
+    for (std::size_t i = 1; i < n; ++i) {
+      const auto &l = words[i - 1], &r = words[i];
+      pin[i].kappa = (!l.empty() && !r.empty() && std::abs(l.back().kappa - r.front().kappa) < 1e-12 &&
+                      l.back().dir == r.front().dir) ? r.front().kappa : 0.0;
+    }
+    std::vector<FlatPoint> out;
+    double mc = 1e300;
+    std::size_t i = 0;
+    while (i < n) {
+      bool done = false;
+      for (std::size_t j = i; j < n && !done; ++j) {
+        std::vector<CurvatureSegment> word;
+        for (std::size_t k = i; k <= j; ++k) word.insert(word.end(), words[k].begin(), words[k].end());
+        std::vector<FlatPoint> pts = ccRealise(pin[i], pin[j + 1], word, cco);
+        if (pts.empty()) continue;
+        double c_min = 1e300;
+        bool free = true;
+        for (std::size_t k = 0; k < pts.size() && free; ++k) {
+          if (k % check_every != 0 && k + 1 != pts.size()) continue;
+          const double c = lp.clearance(pts[k].config());
+          free = c >= options_.safety_margin_m;
+          c_min = std::min(c_min, c);
+        }
+        if (!free) { ++collided; continue; }
+        mc = std::min(mc, c_min);
+        const double off = out.empty() ? 0.0 : out.back().s;
+        const bool skip_first = !out.empty() && out.back().dir == pts.front().dir;
+        for (std::size_t k = skip_first ? 1 : 0; k < pts.size(); ++k) {
+          pts[k].s += off;
+          out.push_back(pts[k]);
+        }
+        i = j + 1;
+        done = true;
+      }
+      if (!done) return false;
+    }
+    path = std::move(out);
+    min_c = mc;
     return true;
   };
-
-  std::vector<FlatConfig> nodes;
-  if (lp.connect(qs, qg)) {
-    nodes = {qs, qg};
-    res.stage = "two-step";
+  bool found = planning_internal::wordValid(lp, qs, planning_internal::rsWord(qs, qg, rho), options_.safety_margin_m) &&
+               realise({qs, qg});
+  if (found) res.stage = "cc-rs-direct";
+  long total_iters = 0;
+  for (int attempt = 0; !found && attempt < options_.max_attempts && !hardStop(); ++attempt) {
+    planning_internal::RsSearchOptions ro;
+    ro.rho = rho;
+    ro.extra_margin = (attempt % 2 == 1) ? 0.03 : 0.0;  // retry with room for the clothoid transitions
+    ro.max_iterations = options_.search_iterations;
+    ro.shortcut_iterations = options_.smoothing_iterations;
+    long iters = 0;
+    std::vector<FlatConfig> wps = planning_internal::rsSearch(lp, rng, g.origin, Vec2(gx1, gy1), qs, qg, ro, hardStop, &iters);
+    total_iters += iters;
+    if (wps.size() < 2) continue;
+    planning_internal::rsShortcut(lp, rng, wps, ro, hardStop);
+    if (hardStop()) break;
+    found = realise(wps);
+    if (std::getenv("PLAN_DEBUG"))
+      std::fprintf(stderr, "attempt %d: %ld iterations, %zu waypoints, realised %d, collided %d, t=%.0f ms\n", attempt,
+                   iters, wps.size(), static_cast<int>(found), collided, (clock.now() - t0) * 1e3);
+    if (found) res.stage = attempt == 0 ? "cc-rs" : "cc-rs(retry " + std::to_string(attempt) + ")";
   }
-  // Retry both variants with fresh random draws until the budget is spent.
-  for (int attempt = 0; nodes.empty() && !ctx.stop(); ++attempt) {
-    sub_deadline = clock.now() + (attempt == 0 ? 0.4 : 0.2) * timeLeft();
-    std::vector<FlatConfig> holo = planning_internal::holonomicPath(ctx, qs, qg);
-    if (!holo.empty()) {
-      // Straight shortcuts of the holonomic path.
-      for (int it = 0; it < 60 && holo.size() > 2 && !ctx.stop(); ++it) {
-        std::uniform_int_distribution<std::size_t> pick(0, holo.size() - 1);
-        std::size_t i = pick(rng), j = pick(rng);
-        if (i > j) std::swap(i, j);
-        if (j < i + 2) continue;
-        if (lp.straight(holo[i], holo[j])) holo.erase(holo.begin() + static_cast<std::ptrdiff_t>(i) + 1, holo.begin() + static_cast<std::ptrdiff_t>(j));
-      }
-      holo.front() = qs;
-      holo.back() = qg;
-      std::vector<double> cum(holo.size(), 0.0);
-      for (std::size_t i = 1; i < holo.size(); ++i) cum[i] = cum[i - 1] + holoDist(holo[i - 1], holo[i], lp.radius());
-      std::vector<FlatConfig> out{qs};
-      int repairs = 0;
-      if (approximate(holo, cum, out, &repairs)) {
-        nodes = std::move(out);
-        res.stage = repairs > 0 ? "two-step+repair" : "two-step";
-      }
-    }
-    // RS-guided variant: the step-1 path is a Reeds-Shepp path (feasible, curvature jumps) with a
-    // slightly larger radius, approximated piece by piece (cusps kept as nodes).
-    if (nodes.empty() && !ctx.stop()) {
-      sub_deadline = clock.now() + 0.5 * timeLeft();
-      const double rho = 1.1 / lp.kappaMax();
-      std::vector<planning_internal::GuidePiece> guide = planning_internal::reedsSheppGuide(ctx, qs, qg, rho);
-      std::vector<FlatConfig> out{qs};
-      bool ok = !guide.empty();
-      int repairs = 0;
-      for (const auto& piece : guide) {
-        if (!ok) break;
-        ok = approximate(piece.pts, piece.cum, out, &repairs);
-      }
-      if (ok) {
-        nodes = std::move(out);
-        res.stage = repairs > 0 ? "rs-guided+repair" : "rs-guided";
-      }
-    }
-    sub_deadline = deadline;
-  }
-  if (nodes.size() < 2) {
+  if (!found) {
     res.stage.clear();
     if (cancelled()) return finish(PlanStatus::kCancelled, "planning cancelled");
     if (clock.now() > deadline)
       return finish(PlanStatus::kTimeout, fmt("no path found within the budget of %.0f ms", budget * 1e3));
-    return finish(PlanStatus::kNoPath, "no path found");
-  }
-
-  // ---- Step 3: shortcut smoothing with the steering method ----------------------------------
-  std::vector<LocalSegment> segs(nodes.size() - 1);
-  for (std::size_t i = 0; i + 1 < nodes.size(); ++i)
-    if (!lp.connect(nodes[i], nodes[i + 1], &segs[i]))
-      return finish(PlanStatus::kNoPath, "internal: search returned an invalid local path");
-  for (int it = 0; it < options_.smoothing_iterations && nodes.size() > 2 && !cancelled() && clock.now() < deadline; ++it) {
-    std::uniform_int_distribution<std::size_t> pick(0, nodes.size() - 1);
-    std::size_t i = pick(rng), j = pick(rng);
-    if (i > j) std::swap(i, j);
-    if (j < i + 2) continue;
-    double old_len = 0.0;
-    for (std::size_t k = i; k < j; ++k) old_len += segs[k].length;
-    LocalSegment seg;
-    if (!lp.connect(nodes[i], nodes[j], &seg) || seg.length >= old_len) continue;
-    nodes.erase(nodes.begin() + static_cast<std::ptrdiff_t>(i) + 1, nodes.begin() + static_cast<std::ptrdiff_t>(j));
-    segs.erase(segs.begin() + static_cast<std::ptrdiff_t>(i) + 1, segs.begin() + static_cast<std::ptrdiff_t>(j));
-    segs[i] = std::move(seg);
+    return finish(PlanStatus::kNoPath,
+                  fmt("no path found in %.0f attempts (%.0f search iterations, %.0f curvature-continuous "
+                      "realisations collided)", options_.max_attempts, static_cast<double>(total_iters), collided));
   }
   if (cancelled()) return finish(PlanStatus::kCancelled, "planning cancelled");
 
-  // ---- Assemble the dense path and its metrics -----------------------------------------------
-  std::vector<FlatPoint> path;
-  double min_c = 1e300, max_k = 0.0, max_jump = 0.0;
+  // ---- Metrics ---------------------------------------------------------------------------------
+  double max_k = 0.0, max_jump = 0.0;
   int cusps = 0;
-  for (std::size_t i = 0; i < segs.size(); ++i) {
-    const LocalSegment& sg = segs[i];
-    const double off = path.empty() ? 0.0 : path.back().s;
-    if (!path.empty()) {
-      max_jump = std::max(max_jump, std::abs(sg.pts.front().kappa - path.back().kappa));
-      if (sg.pts.front().dir != path.back().dir) ++cusps;
-    }
-    const bool same_dir = !path.empty() && sg.pts.front().dir == path.back().dir;
-    for (std::size_t k = same_dir ? 1 : 0; k < sg.pts.size(); ++k) {
-      FlatPoint f = sg.pts[k];
-      f.s += off;
-      max_k = std::max(max_k, std::abs(f.kappa));
-      path.push_back(f);
-    }
-    min_c = std::min(min_c, sg.min_clearance);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    max_k = std::max(max_k, std::abs(path[i].kappa));
+    if (i == 0) continue;
+    if (path[i].dir != path[i - 1].dir) ++cusps;
+    // A jump = a change of kappa beyond what the sharpness bound allows over the sample spacing.
+    const double excess = std::abs(path[i].kappa - path[i - 1].kappa) - cco.sigma_max * (path[i].s - path[i - 1].s);
+    if (excess > 1e-9) max_jump = std::max(max_jump, excess);
   }
   SpeedLimits lim = speedLimitsFrom(model_->params().limits);
   if (options_.v_max > 0) lim.v_max = options_.v_max;

@@ -1,28 +1,26 @@
 #pragma once
 // bisnav motion planner: the paper's two-step scheme in the flat-output space (paper §2.3-2.5,
-// technical-notes §6).
+// technical-notes §6), with a curvature-continuous Reeds-Shepp steering method (§6.2 mitigation).
 //
-//   1. Holonomic path of the flat output H in (x_H, y_H, tau) with OMPL RRTConnect and straight
-//      local paths, footprint-checked against the DistanceField (§6.1 step 1).
-//   2. Approximation by recursive subdivision with the flat steering method (§6.1 step 2).
-//   3. Shortcut smoothing with the steering method (§6.1 step 3).
-//   4. Speed profile (time parameterisation, §6.3): forward-backward pass on the arc length with
-//      v <= v_max, |a| <= a_max, lateral acceleration, |phi_dot| <= phi_rate_max, v = 0 at cusps,
-//      then a C3 time law (quintic-smoothstep blends) so that y''' exists and |jerk| is bounded.
-//
-// Steering method: the canonical-curve combination of §6.2 (Lamiraux's "flic", re-implemented after
-// verify/flic.py). Chosen because it works directly on the flat configuration (x, y, tau, kappa), is
-// C-infinity inside a local path and matches (tau, kappa) exactly at both ends, so the planned path
-// is curvature-continuous everywhere (max_curvature_jump = 0, unlike Reeds-Shepp). §6.2 warns that
-// its topological property does NOT hold for generic neighbours (lateral / rotational offsets), so
-// the subdivision of an arbitrary holonomic path may stall. Mitigations implemented (§6.2 list):
-//   * the holonomic path's tau is re-aligned with the direction of motion before approximation;
-//   * subdivision has a minimum segment length; where it stalls, the failing section is repaired by
-//     a bidirectional search (RRTConnect) in the flat configuration space whose local planner is the
-//     steering method itself, forward and reverse, which inserts cusp manoeuvres where needed;
-//   * if the repair fails too, the same flat-space search runs on the whole query.
-// CC-Steer (Fraichard & Scheuer) was not implemented (time); the limitation is documented in
-// docs/planner.md.
+//   1. Topology: OMPL ReedsSheppStateSpace (radius rs_radius_factor / kappa_max, > the minimum so
+//      the clothoid transitions fit) + RRTConnect, per-plan seeded sampler, footprint checked along
+//      each RS word at the segment's curvature (internal/rs_search.hpp). A direct RS word is tried
+//      first.
+//   2. Smoothing: greedy vertex reduction + random shortcuts between points along the chain, with
+//      RS words (iteration count, seeded).
+//   3. Approximation by a curvature-continuous path (cc_path.hpp): the RS words are realised with
+//      clothoid transitions (box-smoothed curvature, |dkappa/ds| <= sigma_max, cusps only at
+//      direction changes with kappa continuous, exact end configurations by Newton on the segment
+//      lengths); groups of words grow until the realisation converges and is collision-free
+//      (checked every <= check_step_m of body motion).
+//   4. Speed profile (speed_profile.hpp, §6.3).
+// Why not the §6.2 canonical-curve combination ("flic", steering.hpp, kept with its tests): it has
+// no topological property for generic neighbours, so subdivision stalled on tight manoeuvres (the
+// previous version solved 4/10 TPCAP cases). Why not a full CC-Steer (Fraichard & Scheuer 2004,
+// 48 CC-RS families): not enough time; the realisation here reuses OMPL's RS words instead, and
+// has NO proof of the topological property (docs/planner.md lists where it fails).
+// Determinism: the stages are budgeted by iteration counts; the time budget and the cancel flag
+// are hard stops only (TIMEOUT / CANCELLED). Same seed -> same path.
 //
 // Frames and units: map frame, metres, radians, seconds. Poses are of R (rear-axle mid-point).
 // Thread-safety: a Planner is immutable after construction; plan() is const, re-entrant and may run
@@ -62,9 +60,16 @@ struct PlannerOptions {
   double a_lat_max = 0.0;       // m/s^2
   double phi_rate_max = 0.0;    // rad/s
   double kappa_margin = 0.98;   // local paths must keep |kappa| <= kappa_margin * kappaMax()
-  int smoothing_iterations = 150;
-  double min_subdivision_m = 0.10;  // subdivision stops (stalls) below this H distance
+  int smoothing_iterations = 150;  // RS shortcut attempts (count, not time: deterministic)
+  double min_subdivision_m = 0.10;  // unused since the CC-RS pipeline (kept for API stability)
   bool allow_reverse = true;
+  double rs_radius_factor = 1.1;    // RS topology radius = factor / (kappa_margin * kappaMax)
+  long search_iterations = 20000;   // RRTConnect iterations per attempt (deterministic budget)
+  int max_attempts = 6;             // searches with fresh draws of the same per-plan RNG
+  double cc_step_m = 0.01;          // sample spacing of the curvature-continuous path
+  // sigma_max = |dkappa/ds| bound = kappa'(0) * phi_rate_max / this speed (m/s): the speed at which
+  // the clothoid transitions are driven with phi_dot = phi_rate_max (the speed profile slows there).
+  double sharpness_speed_mps = 0.1;
 };
 
 struct PlanRequest {
@@ -86,7 +91,7 @@ struct PlanResult {
   double max_abs_curvature = 0.0; // 1/m, of H
   double max_curvature_jump = 0.0;// 1/m, max |kappa| jump between consecutive path samples beyond the smooth change
   int cusps = 0;
-  std::string stage;              // "two-step", "two-step+repair", "flat-rrt": which stage produced the path
+  std::string stage;              // "cc-rs-direct", "cc-rs", "cc-rs(retry N)": which stage produced the path
 };
 
 // The footprint covered by small discs on its boundary (spacing <= 0.1 m) plus points on its axis,

@@ -35,6 +35,7 @@ class LocalPlanner {
   double step() const { return step_; }
   double radius() const { return radius_; }
   bool allowReverse() const { return allow_reverse_; }
+  double margin() const { return margin_; }
   const VehicleModel& model() const { return model_; }
 
  private:
@@ -43,31 +44,5 @@ class LocalPlanner {
   double kappa_max_, dkappa_max_, step_, radius_, margin_;
   bool allow_reverse_;
 };
-
-// Shared by the searches: stop condition (budget / cancel) and the per-plan RNG.
-struct SearchContext {
-  const LocalPlanner* lp = nullptr;
-  std::function<bool()> stop;
-  std::mt19937_64* rng = nullptr;
-  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // sampling bounds of H
-};
-
-// Step 1: holonomic path (polyline in x, y, tau; kappa = 0) with OMPL RRTConnect. Empty on failure.
-std::vector<FlatConfig> holonomicPath(const SearchContext& ctx, const FlatConfig& start, const FlatConfig& goal);
-// Flat-space bidirectional search (OMPL RRTConnect) whose local planner is the steering method.
-// Returns the chain of nodes; every consecutive pair connects with LocalPlanner::connect.
-std::vector<FlatConfig> flatSearch(const SearchContext& ctx, const FlatConfig& start, const FlatConfig& goal);
-
-// A same-direction piece of a Reeds-Shepp guide path: dense configurations (kappa = the RS segment's
-// curvature), cumulative chord length. Consecutive pieces share their cusp configuration.
-struct GuidePiece {
-  std::vector<FlatConfig> pts;
-  std::vector<double> cum;
-  int dir = 1;
-};
-// RS-guided variant of step 1 (OMPL ReedsSheppStateSpace + RRTConnect, seeded sampler, curve-spaced
-// motion checks, own shortcuts). Empty on failure.
-std::vector<GuidePiece> reedsSheppGuide(const SearchContext& ctx, const FlatConfig& start, const FlatConfig& goal,
-                                        double rho);
 
 }  // namespace bisnav::planning_internal

@@ -85,7 +85,8 @@ TEST(Planner, Corridor) {
   for (const auto& s : tr.samples) EXPECT_GE(f.planner->checker().clearance(s.state.pose()), -1e-9);
 }
 
-// KNOWN FAILING (docs/planner.md, "Known gaps"): disabled, not deleted, so that it is visible.
+// KNOWN FAILING (docs/planner.md): the RS RRTConnect search does not finish its iteration budget
+// within 5 s in this 4.6 m corridor (radius 1.1 / kappa_max = 1.87 m).
 TEST(Planner, DISABLED_UTurnNeedsCusp) {
   Fixture f;
   f.grid = test::freeGrid(14, 5.6);
@@ -108,7 +109,7 @@ TEST(Planner, DISABLED_UTurnNeedsCusp) {
   EXPECT_TRUE(reverse);
 }
 
-// KNOWN FAILING (docs/planner.md, "Known gaps"): disabled, not deleted, so that it is visible.
+// KNOWN FAILING (docs/planner.md): same as the U-turn: no RS path within 5 s.
 TEST(Planner, DISABLED_ParallelParking) {
   Fixture f;
   f.grid = test::freeGrid(20, 8);
@@ -127,8 +128,9 @@ TEST(Planner, DISABLED_ParallelParking) {
   EXPECT_NEAR(r.trajectory.samples.back().state.y, 1.0, 1e-6);
 }
 
-// KNOWN FAILING (docs/planner.md, "Known gaps"): disabled, not deleted, so that it is visible.
-TEST(Planner, DISABLED_DeterministicForSeedAndSearchAgainDiffers) {
+// Same seed -> the same path (stages are iteration-budgeted). The "search again" half (seed 12)
+// fails: NO_PATH, its realisations do not converge / collide (docs/planner.md) -> split off below.
+TEST(Planner, DeterministicForSeed) {
   Fixture f;
   f.grid = test::freeGrid(20, 20);
   test::box(f.grid, 6, 0, 8, 14);
@@ -146,9 +148,25 @@ TEST(Planner, DISABLED_DeterministicForSeedAndSearchAgainDiffers) {
   for (std::size_t i = 0; i < a.trajectory.samples.size(); ++i)
     ASSERT_EQ(a.trajectory.samples[i].y, b.trajectory.samples[i].y);
   EXPECT_NE(a.trajectory.id, b.trajectory.id);
+}
+
+// KNOWN FAILING (docs/planner.md): seed 12 ends NO_PATH.
+TEST(Planner, DISABLED_SearchAgainDiffers) {
+  Fixture f;
+  f.grid = test::freeGrid(20, 20);
+  test::box(f.grid, 6, 0, 8, 14);
+  test::box(f.grid, 12, 6, 14, 20);
+  f.make();
+  PlanRequest rq;
+  rq.start = {3, 3, kPi / 2, 0, 0};
+  rq.goal = {17, 17, kPi / 2};
+  rq.budget_s = 5.0;
+  rq.seed = 11;
+  const PlanResult a = f.planner->plan(rq);
+  ASSERT_EQ(a.status, PlanStatus::kExact) << a.message;
   rq.seed = 12;
   const PlanResult c = f.planner->plan(rq);
-  ASSERT_EQ(c.status, PlanStatus::kExact);
+  ASSERT_EQ(c.status, PlanStatus::kExact) << c.message;
   EXPECT_NE(c.length_m, a.length_m);
 }
 
