@@ -344,7 +344,7 @@ class AppImpl final : public App, public http::ApiBackend {
     opt.goal = *wf_.snapshot().goal;
     opt.limits = limitTableFrom(model_->params().limits);
     opt.odometry_max_age_s = 4.0 * cfg_.control_period_s;
-    auto runner = std::make_shared<MissionRunner>(model_, std::make_unique<WorkerLocaliser>(*slam_), opt, steady_);
+    auto runner = std::make_shared<MissionRunner>(model_, std::make_unique<WorkerLocaliser>(*slam_), opt, sim_clock_);
     runner->offerTrajectory(traj_);
     {
       std::lock_guard rk(runner_mu_);
@@ -583,7 +583,8 @@ class AppImpl final : public App, public http::ApiBackend {
       const MissionState ms = mission_state_.load();
       {
         const auto& new_scans = sim_->newScans();
-        slam_->post(now, sim_->odometry(), sim_->odometryPose().odom_from_vehicle,
+        sim_clock_.set(sim_->time());  // the runner's and the SLAM worker's time base: stamps are sim time
+        slam_->post(sim_->time(), sim_->odometry(), sim_->odometryPose().odom_from_vehicle,
                     new_scans.empty() ? nullptr : new_scans.back());
       }
       Command cmd = Command::stop(sim_->trueState().phi);
@@ -718,7 +719,7 @@ class AppImpl final : public App, public http::ApiBackend {
   std::shared_ptr<const VehicleModel> model_;
   std::unique_ptr<sim::Simulation> sim_;  // control thread only
   MapStore maps_;
-  SteadyClock steady_;
+  ManualClock sim_clock_;  // = sim_->time(), set by the control thread each tick (odometry/scan stamps)
   http::AuthStore auth_;
   http::SessionStore sessions_;
   http::LoginRateLimiter limiter_;

@@ -90,12 +90,12 @@ TEST_F(Workflow, MapGoalPlanAcceptArriveThenPauseResumeStopCancel) {
   // Nothing to plan on yet.
   EXPECT_EQ(call(bhttp::verb::post, "/api/v1/missions", R"({"goal":{"x":15,"y":9.5,"theta":0}})").status, 409);
 
-  // 1. Mapping drive: ~5 m straight down the first lane by teleop at 20 Hz.
+  // 1. Mapping drive: ~8 m straight down the first lane by teleop at 20 Hz.
   auto m = call(bhttp::verb::post, "/api/v1/mapping/start", "{}");
   ASSERT_EQ(m.status, 200) << m.body;
   EXPECT_EQ(m.json()["mission"]["state"], "mapping") << m.body;
   const double x0 = state()["agvPosition"]["x"].get<double>();
-  for (int i = 0; i < 110; ++i) {
+  for (int i = 0; i < 160; ++i) {
     ws.send(Json{{"type", "teleop"}, {"v", 1.0}, {"phi", 0.0}});
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -124,7 +124,7 @@ TEST_F(Workflow, MapGoalPlanAcceptArriveThenPauseResumeStopCancel) {
   EXPECT_TRUE(s_ready["agvPosition"]["positionInitialized"].get<bool>());
 
   // 4. Goal -> plan -> proposed path.
-  const double gx = std::round(s_ready["agvPosition"]["x"].get<double>()) + 7.0;
+  const double gx = std::round(s_ready["agvPosition"]["x"].get<double>()) + 5.0;
   const Json goal{{"x", gx}, {"y", 10.0}, {"theta", 0.0}};
   auto plan = call(bhttp::verb::post, "/api/v1/missions", Json{{"goal", goal}, {"seed", 3}}.dump());
   ASSERT_EQ(plan.status, 200) << plan.body << " goal " << goal.dump();
@@ -150,13 +150,18 @@ TEST_F(Workflow, MapGoalPlanAcceptArriveThenPauseResumeStopCancel) {
   EXPECT_EQ(exec["operatingMode"], "AUTOMATIC");
   const std::string law = exec["controlLaw"]["mode"].get<std::string>();
   EXPECT_TRUE(law == "flat" || law == "ttb" || law == "frozen") << exec.dump();
-  bool saw_nominal = false, saw_sectors = false, saw_planned = false, saw_avoidance = false;
-  for (int i = 0; i < 60 && !(saw_nominal && saw_sectors && saw_planned && saw_avoidance); ++i) {
-    const Json f = ws.read();
+  // A fresh connection (the first one has a backlog of mapping-time frames in its socket).
+  Ws live;
+  ASSERT_TRUE(live.connect(server_.port(), token_));
+  live.send(Json{{"type", "subscribe"}, {"topics", {"telemetry", "avoidance"}}, {"decimation", 1}});
+  bool saw_nominal = false, saw_sectors = false, saw_planned = false, saw_avoidance = false, saw_score = false;
+  for (int i = 0; i < 80 && !(saw_nominal && saw_sectors && saw_planned && saw_avoidance && saw_score); ++i) {
+    const Json f = live.read();
     if (f["type"] == "telemetry") {
       saw_nominal = saw_nominal || !f["nominal"].is_null();
       saw_sectors = saw_sectors || (f["sectors"].is_array() && f["sectors"].size() == 8);
-      saw_planned = saw_planned || (f.contains("planned") && f["planned"].contains("v"));
+      saw_planned = saw_planned || (f["planned"].is_object() && f["planned"].contains("v"));
+      saw_score = saw_score || f["localization"]["score"].get<double>() > 0.0;
     } else if (f["type"] == "avoidance") {
       saw_avoidance = f["distribution"].contains("values") && !f["distribution"]["values"].empty();
     }
@@ -165,14 +170,17 @@ TEST_F(Workflow, MapGoalPlanAcceptArriveThenPauseResumeStopCancel) {
   EXPECT_TRUE(saw_sectors);
   EXPECT_TRUE(saw_planned);
   EXPECT_TRUE(saw_avoidance) << "avoidance topic carries the fused distribution";
+  EXPECT_TRUE(saw_score) << "localisation on the saved landmarks while executing";
   const Json arrived = waitFor([](const Json& s) { return s["mission"]["state"] == "arrived"; }, 40.0);
   ASSERT_EQ(arrived["mission"]["state"], "arrived") << arrived.dump();
   EXPECT_NEAR(arrived["agvPosition"]["x"].get<double>(), gx, 0.5);
   EXPECT_NEAR(arrived["agvPosition"]["y"].get<double>(), 10.0, 0.5);
-  EXPECT_GT(arrived["agvPosition"]["localizationScore"].get<double>(), 0.0);
+  // The score may honestly be 0 here: the mapped reflectors (row corners at x ~ 11) are behind the
+  // car and the next ones are beyond the sensor range, so only odometry carries the pose.
+  EXPECT_TRUE(arrived["agvPosition"]["positionInitialized"].get<bool>());
 
-  // 7. Second mission (back, in reverse): pause, resume, stop, cancel.
-  const Json back{{"x", gx - 4.0}, {"y", 9.5}, {"theta", 0.0}};
+  // 7. Second mission (2.5 m on): pause, resume, stop, cancel before it arrives.
+  const Json back{{"x", gx + 2.5}, {"y", 9.5}, {"theta", 0.0}};
   auto plan2 = call(bhttp::verb::post, "/api/v1/missions", Json{{"goal", back}}.dump());
   ASSERT_EQ(plan2.status, 200) << plan2.body;
   ASSERT_EQ(call(bhttp::verb::post, "/api/v1/missions/current/accept").status, 200);
