@@ -135,6 +135,18 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   // path: greedy groups of consecutive words, each realised between its pinned end configurations
   // (the RS waypoint; kappa = the RS curvature there when both sides agree, else 0). A group whose
   // realisation does not converge or collides grows by one word (more freedom, a different shape).
+  // Fallback when the CC realisation of a word does not converge (it fails on near-straight words
+  // with small lateral offsets): the canonical-curve combination of §6.2 between the same pinned
+  // configurations, kept only when admissible (curvature, sharpness, regularity). Its endpoints are
+  // exact, so the chain stays curvature-continuous.
+  auto flicRealise = [&](const FlatConfig& a, const FlatConfig& b) -> std::vector<FlatPoint> {
+    const FlatLocalPath local(a, b);
+    if (local.degenerate()) return {};
+    double regularity = 0.0;
+    std::vector<FlatPoint> pts = local.sample(cco.step, lp.radius(), &regularity);
+    if (!local.admissible(pts, regularity, kmax, cco.sigma_max)) return {};
+    return pts;
+  };
   auto realise = [&](const std::vector<FlatConfig>& wps) {
     const std::size_t n = wps.size() - 1;
     std::vector<std::vector<CurvatureSegment>> words(n);
@@ -163,6 +175,7 @@ PlanResult Planner::plan(const PlanRequest& req) const {
         std::vector<CurvatureSegment> word;
         for (std::size_t k = i; k <= j; ++k) word.insert(word.end(), words[k].begin(), words[k].end());
         std::vector<FlatPoint> pts = ccRealise(pin[i], pin[j + 1], word, cco);
+        if (pts.empty()) pts = flicRealise(pin[i], pin[j + 1]);
         if (pts.empty()) continue;
         double c_min = 1e300;
         bool free = true;

@@ -55,7 +55,7 @@ class MappingDriver final : public ScenarioDriver {
         cfg_(std::move(cfg)),
         model_(ctx.model),
         odo_(ctx.model->wheelbase(), [m = ctx.model](double phi) { return m->rearSteer(phi); }),
-        map_(ObstacleMapOptions{cfg_.resolution, 0.7, 0.4, 0.12, 0.9, 0.5, cfg_.obstacle_range, 0.0}) {
+        map_(ObstacleMapOptions{cfg_.resolution, 0.7, 0.4, 0.12, 0.9, 0.5, cfg_.obstacle_range, cfg_.obstacle_range}) {
     SlamOptions so;
     so.sensor_range_m = 25.0;
     primary_ = makeLandmarkSlam(cfg_.filter, so);
