@@ -26,7 +26,7 @@ scenario:
         speed: 1.5
         lookahead: 3.0
         route: [[5, 9.5], [16, 9.5]]
-    goal: {x: 27, y: 9.5, theta_deg: 0}
+    goal: {x: 24, y: 9.5, theta_deg: 0}
     goal_tolerance: {position: 0.3, heading_deg: 10}
     speed: 1.5
     localiser: slam
