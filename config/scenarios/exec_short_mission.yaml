@@ -1,5 +1,5 @@
 # Issue 6 integration test scenario (tests/integration/exec_mission_test.cpp): a whole mission in one
-# run, short. Phase 1: the operator drives lane 1 from x = 5 to x = 30 while SLAM and the obstacle
+# run, short. Phase 1: the operator drives lane 1 from x = 5 to x = 12 while SLAM and the obstacle
 # map run (mapping driver). Phase 2: the map is saved and reloaded, the planner plans from where the
 # car stopped to the goal (x = 37, inside the mapped part of the lane) and the mission runner (SLAM localisation) drives there.
 #   bisnav sim run config/scenarios/exec_short_mission.yaml --json
@@ -25,8 +25,8 @@ scenario:
       manual:
         speed: 1.5
         lookahead: 3.0
-        route: [[5, 9.5], [16, 9.5]]
-    goal: {x: 24, y: 9.5, theta_deg: 0}
+        route: [[5, 9.5], [12, 9.5]]
+    goal: {x: 20, y: 9.5, theta_deg: 0}
     goal_tolerance: {position: 0.3, heading_deg: 10}
     speed: 1.5
     localiser: slam

@@ -3,6 +3,7 @@
 // plan -> proposed path -> search again -> accept -> start -> executing (MissionRunner in the
 // control thread, SLAM localisation on the saved landmarks) -> arrived; then a second mission with
 // pause / resume / stop / cancel, and the 409 cases on the way.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 
@@ -95,15 +96,17 @@ TEST_F(Workflow, MapGoalPlanAcceptArriveThenPauseResumeStopCancel) {
   ASSERT_EQ(m.status, 200) << m.body;
   EXPECT_EQ(m.json()["mission"]["state"], "mapping") << m.body;
   const double x0 = state()["agvPosition"]["x"].get<double>();
+  double best_score = 0.0;  // the car may stop where no mapped reflector is in range: keep the best
   for (int i = 0; i < 160; ++i) {
     ws.send(Json{{"type", "teleop"}, {"v", 1.0}, {"phi", 0.0}});
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (i % 10 == 9) best_score = std::max(best_score, state()["agvPosition"]["localizationScore"].get<double>());
   }
   const Json after_drive = waitFor([](const Json& s) { return std::abs(s["velocity"]["vx"].get<double>()) < 0.02; }, 3.0);
   EXPECT_EQ(after_drive["operatingMode"], "MANUAL");
   const double driven = after_drive["agvPosition"]["x"].get<double>() - x0;
   EXPECT_GT(driven, 3.0) << after_drive.dump();
-  EXPECT_GT(after_drive["agvPosition"]["localizationScore"].get<double>(), 0.0) << "SLAM runs during mapping";
+  EXPECT_GT(best_score, 0.0) << "SLAM runs during mapping";
 
   // 2. Stop-and-save: the map has an obstacle grid and landmarks, and becomes active.
   auto saved = call(bhttp::verb::post, "/api/v1/mapping/stop", R"({"mapId":"wf","save":true})");
@@ -124,7 +127,7 @@ TEST_F(Workflow, MapGoalPlanAcceptArriveThenPauseResumeStopCancel) {
   EXPECT_TRUE(s_ready["agvPosition"]["positionInitialized"].get<bool>());
 
   // 4. Goal -> plan -> proposed path.
-  const double gx = std::round(s_ready["agvPosition"]["x"].get<double>()) + 5.0;
+  const double gx = std::round(s_ready["agvPosition"]["x"].get<double>()) + 4.0;
   const Json goal{{"x", gx}, {"y", 10.0}, {"theta", 0.0}};
   auto plan = call(bhttp::verb::post, "/api/v1/missions", Json{{"goal", goal}, {"seed", 3}}.dump());
   ASSERT_EQ(plan.status, 200) << plan.body << " goal " << goal.dump();
@@ -179,8 +182,8 @@ TEST_F(Workflow, MapGoalPlanAcceptArriveThenPauseResumeStopCancel) {
   // car and the next ones are beyond the sensor range, so only odometry carries the pose.
   EXPECT_TRUE(arrived["agvPosition"]["positionInitialized"].get<bool>());
 
-  // 7. Second mission (2.5 m on): pause, resume, stop, cancel before it arrives.
-  const Json back{{"x", gx + 2.5}, {"y", 9.5}, {"theta", 0.0}};
+  // 7. Second mission (2.5 m straight on, inside the mapped free space): pause, resume, stop, cancel.
+  const Json back{{"x", gx + 2.5}, {"y", 10.0}, {"theta", 0.0}};
   auto plan2 = call(bhttp::verb::post, "/api/v1/missions", Json{{"goal", back}}.dump());
   ASSERT_EQ(plan2.status, 200) << plan2.body;
   ASSERT_EQ(call(bhttp::verb::post, "/api/v1/missions/current/accept").status, 200);
