@@ -106,6 +106,9 @@ class ApiBackend {
   virtual Result<nlohmann::json> listMaps() = 0;
   virtual Result<nlohmann::json> mapInfo(const std::string& id) = 0;
   virtual Result<std::string> mapArchive(const std::string& id) = 0;
+  // Obstacle grid + landmark positions of a stored map (mapGridJson shape, map_grid_json.hpp);
+  // kNotFound for an unknown id. Reads the map store only (called on an HTTP thread).
+  virtual Result<nlohmann::json> mapGrid(const std::string& id) = 0;
   virtual Result<nlohmann::json> uploadMap(const std::string& id, const std::string& bytes) = 0;
   virtual Result<MissionView> activateMap(const std::string& id) = 0;
   virtual Status deleteMap(const std::string& id) = 0;

@@ -88,6 +88,13 @@ void mapRoutes(ApiServices& s) {
     res.prepare_payload();
     reply(std::move(res));
   }, "Download a map archive"));
+  router.add(route(V::get, "/api/v1/maps/{id}/grid", Access::kViewer, [&s](Ctx c, Reply reply) {
+    const std::string id = c->param("id");
+    if (!checkMapId(c, reply, id)) return;
+    auto r = s.backend->mapGrid(id);
+    if (!r) return reply(c->error(r.error()));
+    reply(c->json(200, *r));
+  }, "Map obstacle grid and landmarks"));
   router.add(route(V::put, "/api/v1/maps/{id}", Access::kAdmin, [&s](Ctx c, Reply reply) {
     const std::string id = c->param("id");
     if (!checkMapId(c, reply, id)) return;

@@ -27,6 +27,7 @@
 #include "navigation/planning/planner.hpp"
 #include "server/http/api_routes.hpp"
 #include "server/http/listener.hpp"
+#include "server/http/map_grid_json.hpp"
 #include "server/http/status_json.hpp"
 #include "server/runtime/map_store.hpp"
 #include "server/runtime/mission_runner.hpp"
@@ -253,6 +254,14 @@ class AppImpl final : public App, public http::ApiBackend {
       if (m.id == id) return mapJson(m, maps_.active());
     }
     return makeError(ErrorCode::kNotFound, "no map '" + id + "'");
+  }
+  Result<Json> mapGrid(const std::string& id) override {
+    auto m = maps_.get(id);
+    if (!m) return m.error();
+    std::vector<Vec2> lm;
+    lm.reserve(m->landmarks.landmarks.size());
+    for (const auto& l : m->landmarks.landmarks) lm.push_back(l.p);
+    return http::mapGridJson(id, m->obstacles, lm);
   }
   Result<std::string> mapArchive(const std::string& id) override {
     std::ifstream in(maps_.pathOf(id), std::ios::binary);
