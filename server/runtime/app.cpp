@@ -257,6 +257,7 @@ class AppImpl final : public App, public http::ApiBackend {
   }
   Result<Json> mapGrid(const std::string& id) override {
     auto m = maps_.get(id);
+    if (!m && m.error().code == ErrorCode::kNotFound) return makeError(ErrorCode::kNotFound, "no map '" + id + "'");
     if (!m) return m.error();
     std::vector<Vec2> lm;
     lm.reserve(m->landmarks.landmarks.size());

@@ -87,6 +87,16 @@ TEST_F(ServerApi, EveryRouteTimesRole) {
   EXPECT_GE(checked, 25);
 }
 
+TEST_F(ServerApi, MapGridUnknownIdIs404WithError) {
+  const auto r = as("viewer0", bhttp::verb::get, "/api/v1/maps/nosuch/grid");
+  EXPECT_EQ(r.status, 404) << r.body;
+  EXPECT_EQ(r.json().value("code", ""), "NOT_FOUND") << r.body;
+  EXPECT_NE(r.json().value("message", "").find("nosuch"), std::string::npos) << r.body;
+  EXPECT_TRUE(r.json().contains("details")) << r.body;
+  const auto bad = as("viewer0", bhttp::verb::get, "/api/v1/maps/bad%20id/grid");
+  EXPECT_EQ(bad.status, 400) << bad.body;
+}
+
 TEST_F(ServerApi, CookiePostNeedsCsrf) {
   auto no = server_->request(bhttp::verb::post, "/api/v1/lease", "{}", {{"Cookie", cookie_}});
   EXPECT_EQ(no.status, 403);
