@@ -23,7 +23,8 @@ fi
 
 if [ "${BISNAV_SKIP_SANITIZE:-0}" != "1" ]; then
   echo "== ASan+UBSan build, unit tests"
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBISNAV_WERROR=ON \
+  # -O1 -g1: line tables for the reports, a fraction of full debug info's compile time (Eigen, OMPL).
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS="-O1 -g1" -DBISNAV_WERROR=ON \
     -DBISNAV_SANITIZE=address,undefined -DBISNAV_BENCH=OFF
   cmake --build build-asan -j "$JOBS" --target bisnav_unit_tests
   ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
