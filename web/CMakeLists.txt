@@ -27,6 +27,7 @@ set(BISNAV_WEB_SOURCES
   ${BISNAV_WEB_DIR}/src/main.ts
   ${BISNAV_WEB_DIR}/src/proto/api.ts
   ${BISNAV_WEB_DIR}/src/proto/decode.ts
+  ${BISNAV_WEB_DIR}/src/proto/map_grid.ts
   ${BISNAV_WEB_DIR}/src/proto/reasons.ts
   ${BISNAV_WEB_DIR}/src/proto/ws_client.ts
   ${BISNAV_WEB_DIR}/src/render/map_renderer.ts

@@ -9,6 +9,7 @@ import {
   decodeDistribution, decodeFactsheet, decodeLaserMount, decodeLease, decodeMaps, decodeMe, decodeMission,
   decodePath, decodeRole, decodeScan, decodeTelemetry, isObj, str,
 } from './proto/decode';
+import { decodeMapGrid } from './proto/map_grid';
 import { HitGrid } from './geom/hit_grid';
 import { nearestIndex, plannedAt } from './geom/planned';
 import type { TeleopCommand } from './widgets/deadman';
@@ -21,6 +22,8 @@ export class App {
   readonly hits = new HitGrid();
   private mount_: Pose = { x: 0, y: 0, theta: 0 };
   private session_: string | null = null;
+  /** Active map whose grid is in the store (null = none loaded). */
+  private gridMapId_: string | null = null;
   readonly ws: WsClient;
   onNeedLogin: () => void = () => {};
 
@@ -124,11 +127,35 @@ export class App {
     }
   }
 
-  async refreshMaps(): Promise<void> {
+  /** Reloads the map list; fetches the active map's obstacle grid and landmarks when the active
+   *  map changed (or always with `forceGrid`, e.g. after saving over the active id). */
+  async refreshMaps(forceGrid = false): Promise<void> {
     try {
-      this.store.dispatch({ type: 'maps', maps: decodeMaps(await this.rest.get('/maps')) });
+      const maps = decodeMaps(await this.rest.get('/maps'));
+      this.store.dispatch({ type: 'maps', maps });
+      await this.loadActiveGrid(maps.find((m) => m.active)?.id ?? null, forceGrid);
     } catch (e) {
       this.toast(`maps: ${errorText(e)}`, 'error');
+    }
+  }
+
+  private async loadActiveGrid(id: string | null, force: boolean): Promise<void> {
+    if (id === this.gridMapId_ && !force) return;
+    this.gridMapId_ = id;
+    if (id === null) {
+      this.store.dispatch({ type: 'raster', raster: null });
+      this.store.dispatch({ type: 'landmarks', landmarks: [] });
+      return;
+    }
+    try {
+      const g = decodeMapGrid(await this.rest.get(`/maps/${encodeURIComponent(id)}/grid`));
+      if (this.gridMapId_ !== id) return;  // a newer activation won the race
+      if (!g) throw new Error('malformed grid');
+      this.store.dispatch({ type: 'raster', raster: g.raster });
+      this.store.dispatch({ type: 'landmarks', landmarks: g.landmarks });
+    } catch (e) {
+      if (this.gridMapId_ === id) this.gridMapId_ = null;  // retry on the next refresh
+      this.toast(`map grid: ${errorText(e)}`, 'error');
     }
   }
 
@@ -241,7 +268,7 @@ export class App {
     await this.run('save map', async () => {
       const r = await this.rest.post('/mapping/stop', { mapId: name, save: true });
       if (isObj(r)) this.applyMission(r.mission, undefined);
-      await this.refreshMaps();
+      await this.refreshMaps(true);
       this.toast(`Map "${name}" saved`);
     });
   }

@@ -273,7 +273,7 @@ function render(s: AppState, prev: AppState): void {
   const mp = tel?.mapping;
   $('map-progress').innerHTML = mission === 'mapping' || mp
     ? `Landmarks <b>${mp ? mp.landmarks : '—'}</b> · area <b>${mp ? fmt(mp.areaM2, 0) : fmt(app_hitsArea(), 0)}</b> m² · loc <b>${tel?.health.localisationScore !== null && tel?.health.localisationScore !== undefined ? fmt(tel.health.localisationScore, 2) : '—'}</b>`
-    : `Active map: <b>${s.maps.find((m) => m.active)?.name ?? 'none'}</b>`;
+    : `Active map: <b>${s.maps.find((m) => m.active)?.name ?? 'none'}</b>${s.raster ? ` · landmarks mapped: <b>${s.landmarks.length}</b>` : ''}`;
   if (s.maps !== prev.maps || s.busy !== prev.busy || s.connection !== prev.connection || s.lease !== prev.lease || s.role !== prev.role) renderMapList(s, drive && !busy);
 
   // Goal panel
