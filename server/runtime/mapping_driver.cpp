@@ -18,6 +18,7 @@
 #include "server/runtime/manual_driver.hpp"
 #include "server/runtime/map_store.hpp"
 #include "server/runtime/yaml_view.hpp"
+#include "server/runtime/scan_observations.hpp"
 
 namespace bisnav {
 namespace {
@@ -147,14 +148,7 @@ class MappingDriver final : public ScenarioDriver {
       return;
     }
     std::vector<LandmarkObservation> obs;
-    const double c = std::cos(now_from_stamp.theta), s = std::sin(now_from_stamp.theta);
-    Eigen::Matrix2d R;
-    R << c, -s, s, c;
-    for (const auto& l : ex->landmarks) {
-      Eigen::Matrix2d cov = R * l.covariance * R.transpose();
-      cov.diagonal().array() += 1e-4;  // odometry since the stamp and the cylinder model
-      obs.push_back({now_from_stamp * l.centre, cov, -1});
-    }
+    appendObservations(ex->landmarks, now_from_stamp, obs);
     primary_->update(obs);
     if (other_) other_->update(obs);
     map_.insertScan(scan, primary_->pose() * now_from_stamp.inverse());

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "navigation/kinematics/vehicle_model.hpp"
+#include "server/runtime/scan_observations.hpp"
 
 namespace bisnav {
 
@@ -63,14 +64,7 @@ void SlamLocaliser::correct(double t, const OdometrySample& odometry, const Odom
     } else {
       std::vector<LandmarkObservation> obs;
       obs.reserve(ex->landmarks.size());
-      const double c = std::cos(now_from_stamp.theta), s = std::sin(now_from_stamp.theta);
-      Eigen::Matrix2d R;
-      R << c, -s, s, c;
-      for (const auto& l : ex->landmarks) {
-        Eigen::Matrix2d cov = R * l.covariance * R.transpose();
-        cov.diagonal().array() += 1e-4;  // odometry since the stamp and the cylinder model
-        obs.push_back({now_from_stamp * l.centre, cov, -1});
-      }
+      appendObservations(ex->landmarks, now_from_stamp, obs);
       const SlamUpdateInfo info = slam_->update(obs);
       last_matched_ = static_cast<std::size_t>(info.matched);
     }

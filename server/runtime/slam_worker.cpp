@@ -11,6 +11,7 @@
 #include "navigation/perception/landmark_extractor.hpp"
 #include "navigation/slam/landmark_slam.hpp"
 #include "navigation/slam/odometry_prediction.hpp"
+#include "server/runtime/scan_observations.hpp"
 
 namespace bisnav {
 
@@ -156,14 +157,7 @@ struct SlamWorker::Impl {
       auto ex = extractReflectors(*it.scan, extract);
       if (ex.ok()) {
         std::vector<LandmarkObservation> obs;
-        const double c = std::cos(now_from_stamp.theta), s = std::sin(now_from_stamp.theta);
-        Eigen::Matrix2d R;
-        R << c, -s, s, c;
-        for (const auto& l : ex->landmarks) {
-          Eigen::Matrix2d cov = R * l.covariance * R.transpose();
-          cov.diagonal().array() += 1e-4;
-          obs.push_back({now_from_stamp * l.centre, cov, -1});
-        }
+        appendObservations(ex->landmarks, now_from_stamp, obs);
         if (reloc) {
           auto r = slam->relocalise(obs);
           std::lock_guard lk(mu);
