@@ -3,10 +3,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# bisnav_add_test(<name> SOURCES <files...> LIBS <targets...> [LABEL unit|integration] [TIMEOUT s])
+# bisnav_add_test(<name> SOURCES <files...> LIBS <targets...> [LABEL unit|integration] [TIMEOUT s] [RUN_SERIAL])
+# RUN_SERIAL: the test measures timing (load tests) and must not share the cores with other tests.
 # Tests run with the repository root as working directory, so ../shared/data resolves beside it.
 function(bisnav_add_test name)
-  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "RUN_SERIAL" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
   if(NOT T_LABEL)
     set(T_LABEL unit)
   endif()
@@ -19,9 +20,13 @@ function(bisnav_add_test name)
   if(T_LABEL STREQUAL "unit")
     set_property(GLOBAL APPEND PROPERTY BISNAV_UNIT_TESTS ${name})
   endif()
+  set(serial FALSE)
+  if(T_RUN_SERIAL)
+    set(serial TRUE)
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+    PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} RUN_SERIAL ${serial}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

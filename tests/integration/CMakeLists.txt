@@ -9,6 +9,6 @@ target_compile_definitions(server_workflow_test PRIVATE BISNAVD_BIN="$<TARGET_FI
 add_dependencies(server_workflow_test bisnavd)
 # Execution in simulation (issue 6): whole mission, crowd, blocked-lane replan.
 bisnav_add_test(exec_mission_test SOURCES exec_mission_test.cpp LIBS bisnav_autonomous_driver bisnav_mapping_driver LABEL integration TIMEOUT 300)
-bisnav_add_test(server_ws_load_test SOURCES server_ws_load_test.cpp LIBS bisnav_core Boost::boost nlohmann_json::nlohmann_json Threads::Threads LABEL integration TIMEOUT 120)
+bisnav_add_test(server_ws_load_test SOURCES server_ws_load_test.cpp LIBS bisnav_core Boost::boost nlohmann_json::nlohmann_json Threads::Threads LABEL integration TIMEOUT 120 RUN_SERIAL)
 target_compile_definitions(server_ws_load_test PRIVATE BISNAVD_BIN="$<TARGET_FILE:bisnavd>" BOOST_BEAST_USE_STD_STRING_VIEW)
 add_dependencies(server_ws_load_test bisnavd)
