@@ -6,6 +6,7 @@ add_library(bisnav_planning
   local_planner.cpp
   reachability.cpp
   rs_search.cpp
+  cc_search.cpp
   cc_path.cpp
   speed_profile.cpp
   planner.cpp

@@ -4,8 +4,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "navigation/core/angle.hpp"
 
@@ -176,15 +174,31 @@ std::vector<FlatPoint> ccRealise(const FlatConfig& q1, const FlatConfig& q2, std
   }
   const double width = 1.5 * (o.kappa_max + o.word_kappa) / std::max(o.sigma_max, 1e-9);
   const double step = std::max(o.step, 1e-4);
+  // Newton first on a coarse integration (Simpson's rule, error ~1e-8 at 5 cm), then on the fine
+  // one: the fine pass only removes that last difference (one or two iterations). 4-5x faster.
+  double max_len = 0.0;  // a diverging Newton iteration blows the lengths up: stop it early
+  for (const CurvatureSegment& sg : word) max_len += sg.length;
+  max_len = 2.0 * max_len + 2.0 * width + 1.0;
+  const double coarse = std::max(step, 0.05);
+  double h = coarse;
+  double prev_err = 1e300;
   for (int it = 0; it <= o.max_iterations; ++it) {
-    Integrated r = integrate(q1, q2.kappa, word, width, step);
+    Integrated r = integrate(q1, q2.kappa, word, width, h);
     const FlatPoint& e = r.pts.back();
     const Eigen::Vector3d err(q2.x - e.p.x(), q2.y - e.p.y(), angleDiff(q2.tau, e.tau));
-    if (err.head<2>().norm() < 1e-9 && std::abs(err.z()) < 1e-9) {
+    const double err_n = err.head<2>().norm() + std::abs(err.z());
+    // Gauss-Newton on this problem converges fast or not at all: give up when the error grows.
+    if (it >= 6 && err_n > prev_err && err_n > 1e-6) break;
+    prev_err = err_n;
+    if (h > step && err.head<2>().norm() < 1e-7 && std::abs(err.z()) < 1e-7) {
+      h = step;  // converged on the coarse integration: finish on the fine one
+      prev_err = 1e300;
+      continue;
+    }
+    if (h <= step && err.head<2>().norm() < 1e-9 && std::abs(err.z()) < 1e-9) {
       for (const FlatPoint& f : r.pts) {
         if (std::abs(f.kappa) > o.kappa_max * (1 + 1e-9) + 1e-12 ||
             std::abs(f.dkappa_ds) > o.sigma_max * (1 + 1e-6) + 1e-9) {
-          if (std::getenv("CC_DEBUG")) std::fprintf(stderr, "cc: bounds violated (kappa %g, dkappa %g)\n", f.kappa, f.dkappa_ds);
           return none;
         }
       }
@@ -195,7 +209,6 @@ std::vector<FlatPoint> ccRealise(const FlatConfig& q1, const FlatConfig& q2, std
       last.kappa = q2.kappa;
       return std::move(r.pts);
     }
-    if (std::getenv("CC_DEBUG2")) std::fprintf(stderr, "it %d err %g %g %g n=%zu\n", it, err.x(), err.y(), err.z(), word.size());
     if (it == o.max_iterations) break;
     // Weighted minimum-norm Gauss-Newton step on the lengths.
     const std::size_t n = word.size();
@@ -219,11 +232,13 @@ std::vector<FlatPoint> ccRealise(const FlatConfig& q1, const FlatConfig& q2, std
     for (std::size_t i = 0; i < n; ++i) word[i].length = std::max(0.0, word[i].length + dl(static_cast<Eigen::Index>(i)));
     // Keep the word's structure (no merge) so that the Jacobian columns stay aligned.
     if (std::all_of(word.begin(), word.end(), [](const CurvatureSegment& s) { return s.length <= 0.0; })) return none;
+    double total = 0.0;
+    for (const CurvatureSegment& sg : word) total += sg.length;
+    if (!(total <= max_len)) return none;
     std::vector<CurvatureSegment> pos;
     for (const CurvatureSegment& s : word) if (s.length > 0.0) pos.push_back(s);
     word = std::move(pos);
   }
-  if (std::getenv("CC_DEBUG")) std::fprintf(stderr, "cc: no convergence\n");
   return none;
 }
 

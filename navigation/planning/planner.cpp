@@ -6,9 +6,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <random>
 
+#include "navigation/planning/internal/cc_search.hpp"
 #include "navigation/planning/internal/local_planner.hpp"
 #include "navigation/planning/internal/reachability.hpp"
 #include "navigation/planning/internal/rs_search.hpp"
@@ -39,6 +39,8 @@ Planner::Planner(std::shared_ptr<const VehicleModel> model, std::shared_ptr<cons
 Planner::~Planner() = default;
 
 namespace {
+
+constexpr double kConnectSlack = 0.10;  // m, how far a CC realisation may leave its RS word's sweep
 
 std::string fmt(const char* f, double a, double b = 0, double c = 0) {
   char buf[200];
@@ -114,126 +116,107 @@ PlanResult Planner::plan(const PlanRequest& req) const {
                     fmt("goal unreachable: no free corridor of width %.2f m joins start and goal", 2 * r_in));
   }
 
-  // ---- Step 1 + 2 + 3: RS topology, shortcuts, continuous-curvature realisation ---------------
-  // Stages are budgeted by iteration counts (deterministic for a seed); the overall budget and the
-  // cancel flag are a hard stop only (-> TIMEOUT / CANCELLED, never a different path).
+  // ---- Steps 1-3: holonomic heuristic, flat primitive search, steering-method connections ------
+  // Budgeted by expansion / attempt counts (deterministic for a seed); the overall budget and the
+  // cancel flag are hard stops only (-> TIMEOUT / CANCELLED, never a different path).
   std::mt19937_64 rng(req.seed * 0x9E3779B97F4A7C15ULL + 0x1234567ULL);
   auto hardStop = [&] { return cancelled() || clock.now() > deadline; };
   const double kmax = lp.kappaMax();
   const double rho = std::max(1.0, options_.rs_radius_factor) / kmax;
-  CcOptions cco;
-  cco.kappa_max = kmax;
-  cco.sigma_max = lp.dkappaMax();
-  cco.word_kappa = 1.0 / rho;
-  cco.step = std::clamp(options_.cc_step_m, 0.002, 0.05);
+  const double v_cruise = options_.v_max > 0 ? options_.v_max : model_->params().limits.v_max;
+  // Sharpness drivable at cruise speed with phi_dot <= phi_dot_max (preferred), and the sharpest
+  // allowed (driven at sharpness_speed_mps; the speed profile slows down there).
+  const double sigma_smooth = lp.dkappaMax() * std::clamp(options_.sharpness_speed_mps / std::max(v_cruise, 0.1), 0.0, 1.0);
+  CcOptions cc_sharp;
+  cc_sharp.kappa_max = kmax;
+  cc_sharp.sigma_max = lp.dkappaMax();
+  cc_sharp.word_kappa = 1.0 / rho;
+  cc_sharp.step = std::clamp(options_.cc_step_m, 0.002, 0.05);
+  CcOptions cc_smooth = cc_sharp;
+  cc_smooth.sigma_max = sigma_smooth;
   const std::size_t check_every = std::max<std::size_t>(
-      1, static_cast<std::size_t>(lp.step() / (cco.step * (1.0 + lp.radius() * kmax))));
-  std::vector<FlatPoint> path;
-  double min_c = 1e300;
+      1, static_cast<std::size_t>(lp.step() / (cc_sharp.step * (1.0 + lp.radius() * kmax))));
   int collided = 0;
-  // Realise a waypoint chain (consecutive pairs joined by RS words) as one curvature-continuous
-  // path: greedy groups of consecutive words, each realised between its pinned end configurations
-  // (the RS waypoint; kappa = the RS curvature there when both sides agree, else 0). A group whose
-  // realisation does not converge or collides grows by one word (more freedom, a different shape).
-  // Fallback when the CC realisation of a word does not converge (it fails on near-straight words
-  // with small lateral offsets): the canonical-curve combination of §6.2 between the same pinned
-  // configurations, kept only when admissible (curvature, sharpness, regularity). Its endpoints are
-  // exact, so the chain stays curvature-continuous.
-  auto flicRealise = [&](const FlatConfig& a, const FlatConfig& b) -> std::vector<FlatPoint> {
-    const FlatLocalPath local(a, b);
-    if (local.degenerate()) return {};
-    double regularity = 0.0;
-    std::vector<FlatPoint> pts = local.sample(cco.step, lp.radius(), &regularity);
-    if (!local.admissible(pts, regularity, kmax, cco.sigma_max)) return {};
-    return pts;
-  };
-  auto realise = [&](const std::vector<FlatConfig>& wps) {
-    const std::size_t n = wps.size() - 1;
-    std::vector<std::vector<CurvatureSegment>> words(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      FlatConfig a = wps[i], b = wps[i + 1];
-      a.kappa = 0.0;
-      b.kappa = 0.0;
-      words[i] = planning_internal::rsWord(a, b, rho);
-      if (!options_.allow_reverse)
-        for (const CurvatureSegment& c : words[i]) if (c.dir < 0) return false;
-    }
-    std::vector<FlatConfig> pin = wps;
-    pin.front() = qs;
-    pin.back() = qg;
-    for (std::size_t i = 1; i < n; ++i) {
-      const auto &l = words[i - 1], &r = words[i];
-      pin[i].kappa = (!l.empty() && !r.empty() && std::abs(l.back().kappa - r.front().kappa) < 1e-12 &&
-                      l.back().dir == r.front().dir) ? r.front().kappa : 0.0;
-    }
-    std::vector<FlatPoint> out;
-    double mc = 1e300;
-    std::size_t i = 0;
-    while (i < n) {
-      bool done = false;
-      for (std::size_t j = i; j < n && !done; ++j) {
-        std::vector<CurvatureSegment> word;
-        for (std::size_t k = i; k <= j; ++k) word.insert(word.end(), words[k].begin(), words[k].end());
-        std::vector<FlatPoint> pts = ccRealise(pin[i], pin[j + 1], word, cco);
-        if (pts.empty()) pts = flicRealise(pin[i], pin[j + 1]);
-        if (pts.empty()) continue;
-        double c_min = 1e300;
-        bool free = true;
-        for (std::size_t k = 0; k < pts.size() && free; ++k) {
-          if (k % check_every != 0 && k + 1 != pts.size()) continue;
-          const double c = lp.clearance(pts[k].config());
-          free = c >= options_.safety_margin_m;
-          c_min = std::min(c_min, c);
-        }
-        if (!free) { ++collided; continue; }
-        mc = std::min(mc, c_min);
-        const double off = out.empty() ? 0.0 : out.back().s;
-        const bool skip_first = !out.empty() && out.back().dir == pts.front().dir;
-        for (std::size_t k = skip_first ? 1 : 0; k < pts.size(); ++k) {
-          pts[k].s += off;
-          out.push_back(pts[k]);
-        }
-        i = j + 1;
-        done = true;
+  // The steering method between two flat configurations: the curvature-continuous realisation of
+  // the RS word (cc_path.hpp), smooth sharpness first, then the sharpest; when it does not converge
+  // (near-straight words with a small lateral offset), the canonical-curve combination of §6.2,
+  // kept only when admissible. Endpoints exact; the result is footprint-checked.
+  auto connect = [&](const FlatConfig& a, const FlatConfig& b) -> std::vector<FlatPoint> {
+    FlatConfig a0 = a, b0 = b;
+    a0.kappa = b0.kappa = 0.0;
+    const std::vector<CurvatureSegment> word = planning_internal::rsWord(a0, b0, rho);
+    if (!options_.allow_reverse)
+      for (const CurvatureSegment& c : word) if (c.dir < 0) return {};
+    // Cheap filter first: the realisation stays within a few cm of its RS word, so a word that
+    // collides with room to spare is not realised at all.
+    if (!planning_internal::wordValid(lp, a0, word, options_.safety_margin_m - kConnectSlack)) return {};
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      std::vector<FlatPoint> pts;
+      if (attempt == 0) pts = ccRealise(a, b, word, cc_smooth);
+      else if (attempt == 1) pts = ccRealise(a, b, word, cc_sharp);
+      else {
+        const FlatLocalPath local(a, b);
+        if (local.degenerate()) return {};
+        double regularity = 0.0;
+        pts = local.sample(cc_sharp.step, lp.radius(), &regularity);
+        if (!local.admissible(pts, regularity, kmax, cc_sharp.sigma_max)) return {};
+        if (!options_.allow_reverse && local.direction() < 0) return {};
       }
-      if (!done) return false;
+      if (pts.empty()) continue;
+      bool free = true;
+      for (std::size_t k = 0; k < pts.size() && free; ++k) {
+        if (k % check_every != 0 && k + 1 != pts.size()) continue;
+        free = lp.clearance(pts[k].config()) >= options_.safety_margin_m;
+      }
+      if (free) return pts;
+      ++collided;
     }
-    path = std::move(out);
-    min_c = mc;
-    return true;
+    return {};
   };
-  bool found = planning_internal::wordValid(lp, qs, planning_internal::rsWord(qs, qg, rho), options_.safety_margin_m) &&
-               realise({qs, qg});
-  if (found) res.stage = "cc-rs-direct";
-  long total_iters = 0;
-  for (int attempt = 0; !found && attempt < options_.max_attempts && !hardStop(); ++attempt) {
-    planning_internal::RsSearchOptions ro;
-    ro.rho = rho;
-    ro.extra_margin = (attempt % 2 == 1) ? 0.03 : 0.0;  // retry with room for the clothoid transitions
-    ro.max_iterations = options_.search_iterations;
-    ro.shortcut_iterations = options_.smoothing_iterations;
-    long iters = 0;
-    std::vector<FlatConfig> wps = planning_internal::rsSearch(lp, rng, g.origin, Vec2(gx1, gy1), qs, qg, ro, hardStop, &iters);
-    total_iters += iters;
-    if (wps.size() < 2) continue;
-    planning_internal::rsShortcut(lp, rng, wps, ro, hardStop);
-    if (hardStop()) break;
-    found = realise(wps);
-    if (std::getenv("PLAN_DEBUG"))
-      std::fprintf(stderr, "attempt %d: %ld iterations, %zu waypoints, realised %d, collided %d, t=%.0f ms\n", attempt,
-                   iters, wps.size(), static_cast<int>(found), collided, (clock.now() - t0) * 1e3);
-    if (found) res.stage = attempt == 0 ? "cc-rs" : "cc-rs(retry " + std::to_string(attempt) + ")";
+
+  planning_internal::CcSearchOptions so;
+  so.sigma_max = lp.dkappaMax();
+  so.sigma_smooth = sigma_smooth;
+  so.kappa_max = kmax;
+  so.rs_radius = 1.0 / kmax;
+  so.allow_reverse = options_.allow_reverse;
+  // Lattice scaled to the car: a primitive 0.4 wheelbase (0.4..1.5 m), cells half a primitive so
+  // that successors leave their cell.
+  so.primitive_m = std::clamp(0.4 * model_->wheelbase(), 0.4, 1.5);
+  so.xy_cell_m = std::max(0.5 * so.primitive_m, 2.0 * g.resolution);
+  so.max_expansions = options_.search_iterations;
+  so.connect_range_m = std::max(8.0, 6.0 / kmax);
+  so.cost_noise = req.seed == 1 ? 0.0 : 0.5;  // "search again": another seed, another path
+  planning_internal::CcSearchResult sr;
+  std::vector<FlatPoint> direct = connect(qs, qg);
+  if (!direct.empty()) {
+    sr.waypoints = {qs, qg};
+    sr.legs.push_back(std::move(direct));
+    res.stage = "direct";
+  } else {
+    sr = planning_internal::ccSearch(lp, *field_, qs, qg, so, rng, connect, hardStop);
+    if (sr.unreachable)
+      return finish(PlanStatus::kNoPath, "goal unreachable: no holonomic path for the car's centre disc joins start and goal");
+    res.stage = "cc-search";
   }
-  if (!found) {
-    res.stage.clear();
+  if (sr.legs.empty()) {
     if (cancelled()) return finish(PlanStatus::kCancelled, "planning cancelled");
     if (clock.now() > deadline)
       return finish(PlanStatus::kTimeout, fmt("no path found within the budget of %.0f ms", budget * 1e3));
     return finish(PlanStatus::kNoPath,
-                  fmt("no path found in %.0f attempts (%.0f search iterations, %.0f curvature-continuous "
-                      "realisations collided)", options_.max_attempts, static_cast<double>(total_iters), collided));
+                  fmt("no path found in %.0f search expansions (%.0f steering connections collided)",
+                      static_cast<double>(sr.expansions), collided));
   }
+  // Smoothing (paper §2.4): shortcuts with the steering method between waypoints of the chain,
+  // kept when they cost less (length, reverse, cusps, sharp transitions) and are collision-free.
+  planning_internal::shortcutLegs(sr, connect, so, options_.smoothing_iterations, hardStop);
   if (cancelled()) return finish(PlanStatus::kCancelled, "planning cancelled");
+  std::vector<FlatPoint> path = planning_internal::joinLegs(sr.legs);
+  double min_c = 1e300;
+  for (std::size_t k = 0; k < path.size(); k += check_every) min_c = std::min(min_c, lp.clearance(path[k].config()));
+  min_c = std::min(min_c, lp.clearance(path.back().config()));
+  if (min_c < options_.safety_margin_m)  // never: every leg was checked; kept as a guard
+    return finish(PlanStatus::kNoPath, fmt("internal: path clearance %.3f m below the margin", min_c));
 
   // ---- Metrics ---------------------------------------------------------------------------------
   double max_k = 0.0, max_jump = 0.0;
@@ -243,7 +226,8 @@ PlanResult Planner::plan(const PlanRequest& req) const {
     if (i == 0) continue;
     if (path[i].dir != path[i - 1].dir) ++cusps;
     // A jump = a change of kappa beyond what the sharpness bound allows over the sample spacing.
-    const double excess = std::abs(path[i].kappa - path[i - 1].kappa) - cco.sigma_max * (path[i].s - path[i - 1].s);
+    // (within the realisation's acceptance tolerance of 1e-6 relative)
+    const double excess = std::abs(path[i].kappa - path[i - 1].kappa) - cc_sharp.sigma_max * (1.0 + 1e-6) * (path[i].s - path[i - 1].s);
     if (excess > 1e-9) max_jump = std::max(max_jump, excess);
   }
   SpeedLimits lim = speedLimitsFrom(model_->params().limits);

@@ -12,6 +12,7 @@
 #include "server/cli/args.hpp"
 #include "server/cli/commands.hpp"
 #include "server/runtime/grid_io.hpp"
+#include "server/runtime/map_store.hpp"
 #include "server/runtime/vehicle_config.hpp"
 
 namespace bisnav::cli {
@@ -145,14 +146,25 @@ int runBench(int argc, char** argv) {
 
 int runPlan(int argc, char** argv) {
   Args a(argc, argv, {"json", "no-samples"});
-  a.allowOnly({"map", "cell", "vehicle", "start", "goal", "seed", "budget-ms", "json", "no-samples"});
+  a.allowOnly({"map", "cell", "vehicle", "start", "goal", "seed", "budget-ms", "margin", "json", "no-samples"});
   auto model = loadModel(a);
-  auto grid = readAnyMap(a.str("map"), a.num("cell", 0.0));
-  if (!grid.ok()) throw std::runtime_error(grid.error().toString());
-  auto field = std::make_shared<const DistanceField>(buildDistanceField(*grid));
+  const std::string map_path = a.str("map");
+  OccupancyGrid grid;
+  if (map_path.size() > 6 && map_path.compare(map_path.size() - 6, 6, ".bnmap") == 0) {
+    auto m = loadMapFile(map_path);  // bisnav map (issue 4): the obstacle grid, checksum verified
+    if (!m.ok()) throw std::runtime_error(m.error().toString());
+    grid = std::move(m.value().obstacles);
+  } else {
+    auto g = readAnyMap(map_path, a.num("cell", 0.0));
+    if (!g.ok()) throw std::runtime_error(g.error().toString());
+    grid = std::move(g.value());
+  }
+  auto field = std::make_shared<const DistanceField>(buildDistanceField(grid));
   PlannerOptions o;
   o.budget_s = a.num("budget-ms", 1000) / 1e3;
   if (!(o.budget_s > 0)) throw UsageError("--budget-ms must be > 0");
+  o.safety_margin_m = a.num("margin", 0.0);
+  if (!(o.safety_margin_m >= 0 && o.safety_margin_m <= 2.0)) throw UsageError("--margin must be in [0, 2] m");
   Planner planner(model, field, o);
   PlanRequest rq;
   const Pose2 s = poseArg(a, "start");
