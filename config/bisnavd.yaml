@@ -10,6 +10,7 @@ bisnavd:
     idle_timeout_s: 30
     upload_limit_mb: 32
     ws_queue: 16                     # messages per WebSocket client before old telemetry is dropped
+    nice: 5                          # nice of the networking (io) and auth threads: below the control thread
     allowed_origins: [http://localhost:8080, http://127.0.0.1:8080, http://localhost:5173]
   auth:
     users_file: ../var/bisnavd/users.json
@@ -19,12 +20,24 @@ bisnavd:
   control:
     period_s: 0.05
     teleop_deadman_s: 0.2
+    realtime_priority: 10            # SCHED_FIFO priority of the control thread (0 = off; falls back with a log line)
   backend:
-    type: sim
-    scenario: scenarios/carpark_mapping_drive.yaml   # world, vehicle, start pose, sensors (its driver block is ignored)
+    vehicle: sim                     # sim | can   (can: drivers/can CanVehicle, docs/can.md)
+    laser: sim                       # sim | sick  (sim needs vehicle: sim; sick: drivers/laser SickLaser, docs/laser.md)
+    scenario: scenarios/carpark_mapping_drive.yaml   # vehicle geometry + limits; for sim also world, start pose, sensors
+    can: {interface: can0, wheels_timeout_s: 0.1, status_timeout_s: 0.5}   # or fd: N (an inherited socket, tests)
+    sick: {host: 192.168.0.1, port: 2111, scan_timeout_s: 0.5}
   maps:
     directory: ../var/bisnavd/maps
   planner:
     budget_s: 2.0
+    nice: 10                         # the planner worker runs below the control thread
+    replan:                          # MissionRunner ReplanMonitor triggers -> the planner worker
+      enabled: true
+      frozen_timeout_s: 8
+      blocked_timeout_s: 5
+      deviation_max_m: 3
+      end_timeout_s: 2
+      cooldown_s: 3
   log:
     level: info

@@ -85,10 +85,23 @@ struct PathSummary {
   std::vector<std::array<double, 4>> points;  // x, y, theta, v
 };
 
+// The newest replan of the executing mission (MissionRunner's ReplanMonitor -> planner worker).
+struct ReplanInfo {
+  std::uint64_t sequence = 0;  // 1, 2, ... per mission
+  std::string reason;          // frozen_too_long | blocked | deviation | end_not_reached
+  std::string status;          // planning | switched | failed | dropped
+  double t = 0.0;              // s (uptime) of the request
+  double planning_time = 0.0;  // s
+  std::string path_id;         // the new path when switched
+  std::string message;         // planner message when failed / dropped
+};
+
 struct MissionView {
   mission::MissionSnapshot snapshot;
   std::vector<std::string> allowed;
   std::shared_ptr<const PathSummary> path;  // the proposed / executing path, may be null
+  std::uint64_t replans = 0;                // replan requests of the current mission
+  std::optional<ReplanInfo> last_replan;
 };
 
 class ApiBackend {

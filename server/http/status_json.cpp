@@ -27,6 +27,12 @@ double finiteOr0(double v) { return std::isfinite(v) ? v : 0.0; }
 
 Json poseJson(const Pose2& p) { return Json{{"x", finiteOr0(p.x)}, {"y", finiteOr0(p.y)}, {"theta", finiteOr0(p.theta)}}; }
 
+Json replanJson(const ReplanInfo& r) {
+  return Json{{"sequence", r.sequence}, {"reason", r.reason}, {"status", r.status}, {"t", r.t},
+              {"planningTime", r.planning_time}, {"pathId", r.path_id.empty() ? Json(nullptr) : Json(r.path_id)},
+              {"message", r.message}};
+}
+
 Json missionJson(const MissionView& m) {
   const auto& s = m.snapshot;
   Json j{{"state", std::string(mission::stateName(s.state))},
@@ -36,7 +42,9 @@ Json missionJson(const MissionView& m) {
          {"goal", s.goal ? poseJson(*s.goal) : Json(nullptr)},
          {"pathId", s.path_id ? Json(*s.path_id) : Json(nullptr)},
          {"revision", s.revision},
-         {"allowed", m.allowed}};
+         {"allowed", m.allowed},
+         {"replans", m.replans},
+         {"lastReplan", m.last_replan ? replanJson(*m.last_replan) : Json(nullptr)}};
   return j;
 }
 

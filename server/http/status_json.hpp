@@ -11,6 +11,7 @@
 namespace bisnav::http {
 
 Json poseJson(const Pose2& p);
+Json replanJson(const ReplanInfo& r);
 Json missionJson(const MissionView& m);
 // Path with points decimated to at most max_points (keeps first and last).
 Json pathJson(const PathSummary& p, std::size_t max_points = 2000);

@@ -20,11 +20,13 @@ target_link_libraries(bisnav_maps PUBLIC bisnav_slam bisnav_mapping nlohmann_jso
 # bisnavd (issue 7): server config, composition root (threads, sim backend, ApiBackend), executable.
 add_library(bisnav_server_config STATIC server_config.cpp)
 target_link_libraries(bisnav_server_config PUBLIC bisnav_config PRIVATE bisnav_warnings)
-add_library(bisnav_app STATIC app.cpp slam_worker.cpp)
+add_library(bisnav_app STATIC app.cpp app_backend.cpp app_control.cpp app_planner.cpp thread_priority.cpp control_backend.cpp
+  replan_obstacles.cpp slam_worker.cpp)
 target_link_libraries(bisnav_app
   PUBLIC bisnav_server_config
   PRIVATE bisnav_http bisnav_ws bisnav_mission bisnav_simconfig bisnav_sim bisnav_maps bisnav_mapping
-          bisnav_distance_field bisnav_planning bisnav_mission_runner bisnav_slam bisnav_perception spdlog::spdlog bisnav_warnings)
+          bisnav_distance_field bisnav_planning bisnav_mission_runner bisnav_slam bisnav_perception bisnav_can bisnav_laser
+          spdlog::spdlog bisnav_warnings)
 add_executable(bisnavd bisnavd_main.cpp)
 target_link_libraries(bisnavd PRIVATE bisnav_app bisnav_server_config spdlog::spdlog bisnav_warnings)
 install(TARGETS bisnavd RUNTIME DESTINATION bin)

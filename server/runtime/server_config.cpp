@@ -25,7 +25,7 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
     b.rejectUnknown({"http", "auth", "control", "backend", "maps", "planner", "log"});
     if (auto h = b.optional("http")) {
       h->rejectUnknown({"address", "port", "web_root", "max_connections", "read_timeout_s", "idle_timeout_s",
-                        "upload_limit_mb", "ws_queue", "allowed_origins"});
+                        "upload_limit_mb", "ws_queue", "allowed_origins", "nice"});
       c.address = h->string("address", c.address);
       c.port = h->integer("port", c.port, 0, 65535);
       c.web_root = resolve(dir, h->string("web_root", "../web/dist"));
@@ -34,6 +34,7 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.idle_timeout_s = h->integer("idle_timeout_s", c.idle_timeout_s, 1, 3600);
       c.upload_limit_mb = h->integer("upload_limit_mb", c.upload_limit_mb, 1, 1024);
       c.ws_queue = h->integer("ws_queue", c.ws_queue, 2, 1024);
+      c.io_nice = h->integer("nice", c.io_nice, 0, 19);
       if (h->has("allowed_origins")) {
         for (const auto& o : h->list("allowed_origins")) c.allowed_origins.push_back(o.node().as<std::string>());
       }
@@ -50,14 +51,42 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.users_file = resolve(dir, "../var/bisnavd/users.json");
     }
     if (auto k = b.optional("control")) {
-      k->rejectUnknown({"period_s", "teleop_deadman_s"});
+      k->rejectUnknown({"period_s", "teleop_deadman_s", "realtime_priority"});
       c.control_period_s = k->number("period_s", c.control_period_s, 0.005, 0.5);
       c.teleop_deadman_s = k->number("teleop_deadman_s", c.teleop_deadman_s, 0.05, 2.0);
+      c.control_rt_priority = k->integer("realtime_priority", c.control_rt_priority, 0, 99);
     }
     const YamlView be = b.child("backend");
-    be.rejectUnknown({"type", "scenario"});
-    c.backend = be.oneOf("type", "sim", {"sim"});
+    be.rejectUnknown({"type", "vehicle", "laser", "scenario", "can", "sick"});
+    if (be.has("type") && (be.has("vehicle") || be.has("laser"))) {
+      be.fail("type", "give either the legacy type: sim or vehicle/laser, not both");
+    }
+    (void)be.oneOf("type", "sim", {"sim"});
+    c.vehicle = be.oneOf("vehicle", "sim", {"sim", "can"});
+    c.laser = be.oneOf("laser", "sim", {"sim", "sick"});
+    if (c.vehicle == "can" && c.laser == "sim") {
+      be.fail("laser", "laser: sim needs vehicle: sim (the simulated laser sees the simulated world); use laser: sick");
+    }
+    c.backend = c.vehicle == c.laser ? c.vehicle : c.vehicle + "+" + c.laser;
     c.scenario_file = resolve(dir, be.string("scenario"));
+    if (auto k = be.optional("can")) {
+      k->rejectUnknown({"interface", "fd", "wheels_timeout_s", "status_timeout_s"});
+      if (k->has("interface") && k->has("fd")) k->fail("fd", "give either interface (PF_CAN socket) or fd (inherited socket), not both");
+      c.can_interface = k->string("interface", c.can_interface);
+      if (c.can_interface.empty() || c.can_interface.size() > 15) k->fail("interface", "must be 1..15 characters (an IFNAMSIZ name)");
+      c.can_fd = k->integer("fd", -1, 0, 1023);
+      c.can_wheels_timeout_s = k->number("wheels_timeout_s", c.can_wheels_timeout_s, 0.02, 2.0);
+      c.can_status_timeout_s = k->number("status_timeout_s", c.can_status_timeout_s, 0.1, 5.0);
+    }
+    if (auto k = be.optional("sick")) {
+      k->rejectUnknown({"host", "port", "scan_timeout_s"});
+      c.sick_host = k->string("host", c.sick_host);
+      if (c.sick_host.empty()) k->fail("host", "must not be empty");
+      c.sick_port = k->integer("port", c.sick_port, 1, 65535);
+      c.laser_timeout_s = k->number("scan_timeout_s", c.laser_timeout_s, 0.05, 5.0);
+    } else if (c.laser == "sick") {
+      be.fail("sick", "laser: sick needs a sick: {host, port} block");
+    }
     if (auto m = b.optional("maps")) {
       m->rejectUnknown({"directory"});
       c.maps_dir = resolve(dir, m->string("directory", "../var/bisnavd/maps"));
@@ -65,8 +94,19 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.maps_dir = resolve(dir, "../var/bisnavd/maps");
     }
     if (auto p = b.optional("planner")) {
-      p->rejectUnknown({"budget_s"});
+      p->rejectUnknown({"budget_s", "nice", "replan"});
       c.planner_budget_s = p->number("budget_s", c.planner_budget_s, 0.05, 60.0);
+      c.planner_nice = p->integer("nice", c.planner_nice, 0, 19);
+      if (auto r = p->optional("replan")) {
+        r->rejectUnknown({"enabled", "frozen_timeout_s", "blocked_timeout_s", "deviation_max_m", "end_timeout_s", "cooldown_s"});
+        auto& o = c.replan;
+        c.replan_enabled = r->boolean("enabled", true);
+        o.frozen_timeout_s = r->number("frozen_timeout_s", o.frozen_timeout_s, 0.5, 600.0);
+        o.blocked_timeout_s = r->number("blocked_timeout_s", o.blocked_timeout_s, 0.5, 600.0);
+        o.deviation_max = r->number("deviation_max_m", o.deviation_max, 0.01, 100.0);
+        o.end_timeout_s = r->number("end_timeout_s", o.end_timeout_s, 0.1, 600.0);
+        o.cooldown_s = r->number("cooldown_s", o.cooldown_s, 0.5, 600.0);
+      }
     }
     if (auto l = b.optional("log")) {
       l->rejectUnknown({"level"});

@@ -5,16 +5,22 @@
 //   bisnavd:
 //     http:    {address: 127.0.0.1, port: 8080, web_root: ../web/dist, max_connections: 64,
 //               read_timeout_s: 10, idle_timeout_s: 30, upload_limit_mb: 32, ws_queue: 16,
-//               allowed_origins: [http://localhost:8080]}
+//               allowed_origins: [http://localhost:8080], nice: 5}   # io + auth threads
 //     auth:    {users_file: ../var/users.json, session_ttl_h: 8, login_max_failures: 5, login_window_s: 60}
-//     control: {period_s: 0.05, teleop_deadman_s: 0.2}
-//     backend: {type: sim, scenario: scenarios/carpark_mapping_drive.yaml}
+//     control: {period_s: 0.05, teleop_deadman_s: 0.2, realtime_priority: 10}   # SCHED_FIFO, 0 = off
+//     backend: {vehicle: sim|can, laser: sim|sick, scenario: scenarios/carpark_mapping_drive.yaml,
+//               can: {interface: can0 | fd: N, wheels_timeout_s: 0.1, status_timeout_s: 0.5},
+//               sick: {host: 192.168.0.1, port: 2111, scan_timeout_s: 0.5}}
+//               (laser sim needs vehicle sim; the legacy `type: sim` means vehicle + laser sim)
 //     maps:    {directory: ../var/maps}
-//     planner: {budget_s: 2.0}
+//     planner: {budget_s: 2.0, nice: 10,
+//               replan: {enabled: true, frozen_timeout_s: 8, blocked_timeout_s: 5, deviation_max_m: 3,
+//                        end_timeout_s: 2, cooldown_s: 3}}
 //     log:     {level: info}
 #include <string>
 #include <vector>
 
+#include "navigation/control/replan_monitor.hpp"
 #include "navigation/core/result.hpp"
 
 namespace bisnav {
@@ -36,10 +42,24 @@ struct ServerConfig {
   int login_window_s = 60;
   double control_period_s = 0.05;
   double teleop_deadman_s = 0.2;
-  std::string backend = "sim";
+  int control_rt_priority = 10;  // SCHED_FIFO priority of the control thread; 0 = normal scheduling
+  int io_nice = 5;               // nice of the networking (io) and auth threads
+  int planner_nice = 10;         // nice of the planner worker
+  std::string backend = "sim";       // name: "sim", "sim+sick", "can+sick"
+  std::string vehicle = "sim";       // sim | can
+  std::string laser = "sim";         // sim | sick
+  std::string can_interface = "can0";
+  int can_fd = -1;                   // >= 0: an inherited fd carrying struct can_frame (tests: a socketpair)
+  double can_wheels_timeout_s = 0.1;
+  double can_status_timeout_s = 0.5;
+  std::string sick_host = "192.168.0.1";
+  int sick_port = 2111;
+  double laser_timeout_s = 0.5;
   std::string scenario_file;
   std::string maps_dir;
   double planner_budget_s = 2.0;
+  bool replan_enabled = true;
+  ReplanOptions replan;
   std::string log_level = "info";
 };
 

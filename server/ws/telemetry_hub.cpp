@@ -1,7 +1,13 @@
 #include "server/ws/telemetry_hub.hpp"
 
+#include <sys/eventfd.h>
+#include <unistd.h>
+
 #include <boost/asio/post.hpp>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
 
 #include "server/http/status_json.hpp"
 #include "server/ws/websocket_session.hpp"
@@ -85,7 +91,25 @@ std::string avoidanceMessage(const http::TelemetryFrame& f) {
 }
 
 TelemetryHub::TelemetryHub(boost::asio::io_context& ioc, http::ApiServices& services)
-    : ioc_(ioc), services_(services) {}
+    : ioc_(ioc), services_(services) {
+  wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (wake_fd_ < 0) throw std::runtime_error(std::string("TelemetryHub: eventfd: ") + std::strerror(errno));
+  wake_ = std::make_unique<boost::asio::posix::stream_descriptor>(ioc_, wake_fd_);  // owns and closes the fd
+}
+
+TelemetryHub::~TelemetryHub() = default;
+
+void TelemetryHub::start() { armWake(); }
+
+void TelemetryHub::armWake() {
+  wake_->async_read_some(boost::asio::buffer(&wake_buf_, sizeof wake_buf_),
+                         [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
+                           if (ec == boost::asio::error::operation_aborted) return;
+                           self->pending_.store(false, std::memory_order_release);
+                           self->publishLatest();
+                           self->armWake();
+                         });
+}
 
 void TelemetryHub::join(const std::shared_ptr<WebSocketSession>& s) {
   std::lock_guard lk(mu_);
@@ -119,10 +143,10 @@ std::vector<std::shared_ptr<WebSocketSession>> TelemetryHub::snapshotSessions() 
 
 void TelemetryHub::notify() {
   if (pending_.exchange(true, std::memory_order_acq_rel)) return;  // a publish is already queued
-  boost::asio::post(ioc_, [self = shared_from_this()] {
-    self->pending_.store(false, std::memory_order_release);
-    self->publishLatest();
-  });
+  const std::uint64_t one = 1;
+  if (::write(wake_fd_, &one, sizeof one) != static_cast<ssize_t>(sizeof one)) {
+    pending_.store(false, std::memory_order_release);  // counter saturated (never in practice): retry next tick
+  }
 }
 
 void TelemetryHub::broadcastEvent(std::shared_ptr<const std::string> msg) {

@@ -1,6 +1,9 @@
 #pragma once
-// Telemetry fan-out (issue 7 item 5). After each control tick the control thread calls notify()
-// (lock-free flag + one post, never blocks); on the io thread the hub serialises the newest frame
+// Telemetry fan-out (issue 7 item 5). After each control tick the control thread calls notify():
+// a lock-free flag and, when no publish is pending, one write(2) of 8 bytes to an eventfd that the
+// io thread waits on (start()). The control thread takes no user-space lock shared with the
+// networking threads (an asio post would take the io_context's mutex, which a preempted io thread
+// may hold: priority inversion). On the io thread the hub serialises the newest frame
 // ONCE per topic (telemetry, scan, avoidance) plus mission/lease events when their revision
 // changed, copies the session list under its mutex, releases it, and hands each session the
 // shared immutable strings (Beast chat-multi's shared_state::send, with bounded session queues).
@@ -8,6 +11,7 @@
 // Thread-safety: notify() from any thread; join/leave/publish from the io thread or any thread.
 #include <atomic>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/posix/stream_descriptor.hpp>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -24,6 +28,9 @@ enum class Topic : unsigned { kTelemetry = 1, kScan = 2, kAvoidance = 4, kEvent 
 class TelemetryHub : public std::enable_shared_from_this<TelemetryHub> {
  public:
   TelemetryHub(boost::asio::io_context& ioc, http::ApiServices& services);
+  ~TelemetryHub();
+  // Arms the eventfd wait on the io_context (call once after construction, before notify()).
+  void start();
 
   void join(const std::shared_ptr<WebSocketSession>& s);
   void leave(const WebSocketSession* s);
@@ -43,8 +50,12 @@ class TelemetryHub : public std::enable_shared_from_this<TelemetryHub> {
 
  private:
   std::vector<std::shared_ptr<WebSocketSession>> snapshotSessions();
+  void armWake();
 
   boost::asio::io_context& ioc_;
+  int wake_fd_ = -1;  // eventfd: control thread -> io thread
+  std::unique_ptr<boost::asio::posix::stream_descriptor> wake_;
+  std::uint64_t wake_buf_ = 0;
   http::ApiServices& services_;
   std::atomic<bool> pending_{false};
   mutable std::mutex mu_;

@@ -35,10 +35,17 @@ struct HttpResult {
   Json json() const { return Json::parse(body, nullptr, false); }
 };
 
+// What a test may change in the generated bisnavd.yaml.
+struct ServerOptions {
+  std::string backend_yaml;  // the whole `backend:` block (2-space indented); default: the sim car park
+  std::string extra_yaml;    // more top-level blocks under bisnavd: (e.g. "  planner: {...}\n")
+};
+
 class Server {
  public:
-  // Starts bisnavd with an admin "admin"/"adminpass123" made by --set-password.
-  void start() {
+  // Starts bisnavd with an admin "admin"/"adminpass123" made by --set-password. File descriptors
+  // the test opened without CLOEXEC (a CAN socketpair end) are inherited by bisnavd.
+  void start(const ServerOptions& opt = {}) {
     dir_ = std::filesystem::temp_directory_path() / ("bisnavd-it-" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
@@ -47,7 +54,10 @@ class Server {
     std::ofstream(cfg_) << "bisnavd:\n  http: {address: 127.0.0.1, port: 0, web_root: " << (dir_ / "no-ui").string()
                         << ", allowed_origins: [http://localhost:8080]}\n"
                         << "  auth: {users_file: " << (dir_ / "users.json").string() << "}\n"
-                        << "  backend: {type: sim, scenario: " << root << "/config/scenarios/carpark_mapping_drive.yaml}\n"
+                        << (opt.backend_yaml.empty()
+                                ? "  backend: {type: sim, scenario: " + root + "/config/scenarios/carpark_mapping_drive.yaml}\n"
+                                : opt.backend_yaml)
+                        << opt.extra_yaml
                         << "  maps: {directory: " << (dir_ / "maps").string() << "}\n  log: {level: warn}\n";
     const std::string bin = std::string(BISNAVD_BIN);
     const std::string cmd = "echo adminpass123 | " + bin + " --config " + cfg_ + " --set-password admin >/dev/null";
@@ -135,5 +145,41 @@ class Server {
   unsigned short port_ = 0;
   int exit_status_ = -1;
 };
+
+// A blocking WebSocket client of /api/v1/ws with a bearer token.
+struct WsConn {
+  net::io_context ioc;
+  beast::websocket::stream<beast::tcp_stream> ws{ioc};
+  bool connect(unsigned short port, const std::string& token) {
+    beast::error_code ec;
+    beast::get_lowest_layer(ws).connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port), ec);
+    if (ec) return false;
+    ws.set_option(beast::websocket::stream_base::decorator(
+        [token](beast::websocket::request_type& req) { req.set("Authorization", "Bearer " + token); }));
+    ws.handshake("127.0.0.1:" + std::to_string(port), "/api/v1/ws", ec);
+    return !ec;
+  }
+  // The next message, or null after `timeout_s` without one.
+  Json read(double timeout_s = 3.0) {
+    beast::flat_buffer b;
+    beast::error_code ec;
+    beast::get_lowest_layer(ws).expires_after(std::chrono::milliseconds(static_cast<long>(timeout_s * 1000)));
+    ws.read(b, ec);
+    if (ec) return nullptr;
+    return Json::parse(beast::buffers_to_string(b.data()), nullptr, false);
+  }
+  void send(const Json& j) { ws.write(net::buffer(j.dump())); }
+};
+
+// Logs in as the harness admin and makes a bearer token with `role`.
+inline std::string makeToken(const Server& server, const std::string& role) {
+  auto login = server.request(bhttp::verb::post, "/api/v1/auth/login", R"({"username":"admin","password":"adminpass123"})");
+  if (login.status != 200) return {};
+  const std::string cookie = login.headers["Set-Cookie"].substr(0, login.headers["Set-Cookie"].find(';'));
+  const std::string csrf = login.json()["csrfToken"].get<std::string>();
+  auto r = server.request(bhttp::verb::post, "/api/v1/tokens", Json{{"name", "t-" + role}, {"role", role}}.dump(),
+                          {{"Cookie", cookie}, {"X-CSRF-Token", csrf}});
+  return r.status == 201 ? r.json()["token"].get<std::string>() : std::string();
+}
 
 }  // namespace bisnav::test

@@ -127,10 +127,11 @@ TEST_F(ServerLoad, TwentyWebSocketClientsDoNotSlowTheControlTick) {
 
   const double p99_idle = quantile(idle.tick_ms, 0.99), p99_load = quantile(load.tick_ms, 0.99);
   const double rate = static_cast<double>(received.load()) / (10.0 + 1.0) / kClients;
-  std::printf("LOAD: tick p99 idle %.3f ms (n=%zu, p50 %.3f), with %d clients %.3f ms (n=%zu, p50 %.3f); "
+  std::printf("LOAD: tick p99 idle %.3f ms (n=%zu, p50 %.3f, max %.3f), with %d clients %.3f ms (n=%zu, p50 %.3f, max %.3f); "
               "missed ticks during load %llu; per-client %.1f msg/s, %.1f kB/s total\n",
-              p99_idle, idle.tick_ms.size(), quantile(idle.tick_ms, 0.5), kClients, p99_load, load.tick_ms.size(),
-              quantile(load.tick_ms, 0.5), static_cast<unsigned long long>(load.missed_last - load.missed_first), rate,
+              p99_idle, idle.tick_ms.size(), quantile(idle.tick_ms, 0.5), quantile(idle.tick_ms, 1.0), kClients, p99_load,
+              load.tick_ms.size(), quantile(load.tick_ms, 0.5), quantile(load.tick_ms, 1.0),
+              static_cast<unsigned long long>(load.missed_last - load.missed_first), rate,
               static_cast<double>(bytes.load()) / 11.0 / 1000.0);
   EXPECT_EQ(connected.load(), kClients);
   EXPECT_GT(rate, 15.0) << "clients must receive (nearly) every tick";

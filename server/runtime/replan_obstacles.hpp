@@ -1,0 +1,52 @@
+#pragma once
+// "The current obstacle map" a replan plans on (issue 7, replanning in bisnavd): the active map's
+// stored obstacle grid plus what the laser sees now. Same rule as the scenario runner's autonomous
+// driver (server/runtime/autonomous_driver.cpp): a cell is marked occupied when beam end points of
+// at least `min_hits` of the recent scans fall into it (one scan's spurious return does not block a
+// lane), except inside `clear_radius_m` around the car (a pedestrian next to the car must not make
+// the start invalid; stored obstacles there are kept).
+// RecentScans: a fixed ring of the newest scans with the map pose of R at each, written by the
+// control thread (pointer copies under a short priority-inheriting mutex, no allocation) and read
+// by the planner worker. Thread-safety: RecentScans is safe for one writer and many readers;
+// withRecentObstacles is a pure function.
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "navigation/core/grid.hpp"
+#include "navigation/core/laser_scan.hpp"
+#include "navigation/core/pose2.hpp"
+#include "server/runtime/thread_priority.hpp"
+
+namespace bisnav {
+
+struct ScanAt {
+  std::shared_ptr<const LaserScan> scan;
+  Pose2 map_from_vehicle;  // R in the map frame when the scan was taken (localisation estimate)
+};
+
+class RecentScans {
+ public:
+  static constexpr std::size_t kCapacity = 4;
+  void add(std::shared_ptr<const LaserScan> scan, const Pose2& map_from_vehicle);
+  std::vector<ScanAt> snapshot() const;  // oldest first
+  void clear();
+
+ private:
+  mutable PiMutex mu_;
+  std::array<ScanAt, kCapacity> ring_{};
+  std::size_t n_ = 0;
+};
+
+struct RecentObstacleOptions {
+  int min_hits = 2;            // scans that must see a cell
+  double max_range_m = 15.0;   // beams beyond are ignored (sparse, noisy)
+  double clear_radius_m = 1.6; // around R
+};
+
+// The stored grid with the recently seen obstacles added (see above). `car`: R in the map frame.
+OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans, const Pose2& car,
+                                  const RecentObstacleOptions& options = {});
+
+}  // namespace bisnav

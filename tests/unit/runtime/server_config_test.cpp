@@ -1,0 +1,77 @@
+// loadServerConfig: backends, replan options, thread priorities (server/runtime/server_config.hpp).
+#include "server/runtime/server_config.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace bisnav {
+namespace {
+
+Result<ServerConfig> load(const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / ("bisnavd-cfg-" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(p) << text;
+  auto r = loadServerConfig(p.string());
+  std::filesystem::remove(p);
+  return r;
+}
+
+const std::string kScenario = "    scenario: scenarios/x.yaml\n";
+
+TEST(ServerConfig, DefaultsAreTheSimulatorAndRealtimeControl) {
+  auto c = load("bisnavd:\n  backend:\n" + kScenario);
+  ASSERT_TRUE(c.ok()) << c.error().toString();
+  EXPECT_EQ(c->vehicle, "sim");
+  EXPECT_EQ(c->laser, "sim");
+  EXPECT_EQ(c->backend, "sim");
+  EXPECT_EQ(c->control_rt_priority, 10);
+  EXPECT_TRUE(c->replan_enabled);
+}
+
+TEST(ServerConfig, CanAndSickBackend) {
+  auto c = load("bisnavd:\n  backend:\n    vehicle: can\n    laser: sick\n" + kScenario +
+                "    can: {interface: can1, wheels_timeout_s: 0.2}\n    sick: {host: 10.0.0.2, port: 2112, scan_timeout_s: 0.3}\n");
+  ASSERT_TRUE(c.ok()) << c.error().toString();
+  EXPECT_EQ(c->backend, "can+sick");
+  EXPECT_EQ(c->can_interface, "can1");
+  EXPECT_EQ(c->can_fd, -1);
+  EXPECT_DOUBLE_EQ(c->can_wheels_timeout_s, 0.2);
+  EXPECT_EQ(c->sick_host, "10.0.0.2");
+  EXPECT_EQ(c->sick_port, 2112);
+  EXPECT_DOUBLE_EQ(c->laser_timeout_s, 0.3);
+}
+
+TEST(ServerConfig, BadBackendsNameTheKey) {
+  const auto err = [](const Result<ServerConfig>& r) { return r.ok() ? std::string("accepted") : r.error().message; };
+  EXPECT_NE(err(load("bisnavd:\n  backend:\n    vehicle: can\n    laser: sim\n" + kScenario)).find("bisnavd.backend.laser: laser: sim needs vehicle: sim"),
+            std::string::npos);
+  EXPECT_NE(err(load("bisnavd:\n  backend:\n    laser: sick\n" + kScenario)).find("bisnavd.backend.sick"), std::string::npos);
+  EXPECT_NE(err(load("bisnavd:\n  backend:\n    vehicle: bus\n" + kScenario)).find("bisnavd.backend.vehicle"), std::string::npos);
+  EXPECT_NE(err(load("bisnavd:\n  backend:\n    vehicle: can\n    laser: sick\n" + kScenario +
+                     "    can: {interface: can0, fd: 3}\n    sick: {host: h}\n"))
+                .find("not both"),
+            std::string::npos);
+  EXPECT_NE(err(load("bisnavd:\n  backend:\n" + kScenario + "    can: {wheels_timeout_s: 9}\n")).find("bisnavd.backend.can.wheels_timeout_s"),
+            std::string::npos);
+  EXPECT_NE(err(load("bisnavd:\n  backend:\n" + kScenario + "    sick: {hots: a}\n")).find("hots"), std::string::npos);
+  EXPECT_NE(err(load("bisnavd:\n  control: {realtime_priority: 120}\n  backend:\n" + kScenario)).find("bisnavd.control.realtime_priority"),
+            std::string::npos);
+}
+
+TEST(ServerConfig, ReplanOptions) {
+  auto c = load("bisnavd:\n  backend:\n" + kScenario +
+                "  planner: {nice: 12, replan: {enabled: false, deviation_max_m: 0.5, cooldown_s: 1}}\n");
+  ASSERT_TRUE(c.ok()) << c.error().toString();
+  EXPECT_FALSE(c->replan_enabled);
+  EXPECT_DOUBLE_EQ(c->replan.deviation_max, 0.5);
+  EXPECT_DOUBLE_EQ(c->replan.cooldown_s, 1.0);
+  EXPECT_EQ(c->planner_nice, 12);
+  auto bad = load("bisnavd:\n  backend:\n" + kScenario + "  planner: {replan: {deviation_max_m: 0}}\n");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("bisnavd.planner.replan.deviation_max_m"), std::string::npos) << bad.error().message;
+}
+
+}  // namespace
+}  // namespace bisnav
