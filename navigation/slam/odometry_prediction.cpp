@@ -42,14 +42,18 @@ void OdometryIntegrator::add(const OdometrySample& s) {
     last_ = s;
     return;
   }
-  // Hold the previous sample's speed and steering over [last, s] (zero-order hold, midpoint heading).
-  const double v = last_.vRear();
-  const double phi = last_.phi;
-  const double phi_r = rear_steer_ ? rear_steer_(phi) : -phi;
-  const double theta_dot = v * std::sin(phi - phi_r) / (wheelbase_ * std::cos(phi));
-  const double dth = theta_dot * dt;
-  const double dist = v * dt;
-  const double heading = phi_r + 0.5 * dth;  // direction of R's motion, body frame, midpoint
+  // Trapezoidal rule over [last, s]: speed, rear steer and yaw rate are averaged over the two
+  // samples that bound the interval. A zero-order hold of the earlier sample lags the steering by
+  // one sample period; on a CyCab turn at 1 m/s that is a ~1 deg heading transient per turn
+  // (measured on carpark_slam_mapping, docs/map-building.md), well outside the covariance below.
+  auto yawRate = [&](const OdometrySample& o, double phi_r) {
+    return o.vRear() * std::sin(o.phi - phi_r) / (wheelbase_ * std::cos(o.phi));
+  };
+  const double phi_r0 = rear_steer_ ? rear_steer_(last_.phi) : -last_.phi;
+  const double phi_r1 = rear_steer_ ? rear_steer_(s.phi) : -s.phi;
+  const double dth = 0.5 * (yawRate(last_, phi_r0) + yawRate(s, phi_r1)) * dt;
+  const double dist = 0.5 * (last_.vRear() + s.vRear()) * dt;
+  const double heading = 0.5 * (phi_r0 + phi_r1) + 0.5 * dth;  // direction of R's motion, body frame, midpoint
   const Pose2 d{dist * std::cos(heading), dist * std::sin(heading), dth};
   composeWithCovariance(acc_, acc_cov_, d, odometryCovariance(d, noise_));
   last_ = s;

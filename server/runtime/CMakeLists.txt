@@ -13,8 +13,8 @@ target_link_libraries(bisnav_grid_io PUBLIC bisnav_config PRIVATE opencv_core op
 # Execution pipeline (issue 6): localisation -> perception -> selector -> law -> avoidance -> limiter.
 add_library(bisnav_mission_runner STATIC mission_runner.cpp)
 target_link_libraries(bisnav_mission_runner PUBLIC bisnav_control bisnav_avoidance bisnav_perception bisnav_kinematics PRIVATE bisnav_warnings)
-# Map building (issue 4): map files + map directory, landmark log v1 + replay, mapping driver.
-add_library(bisnav_maps STATIC map_store.cpp landmark_log.cpp)
+# Map building (issue 4): map files + map directory, landmark log v1 + replay, odometry history, mapping driver.
+add_library(bisnav_maps STATIC map_store.cpp landmark_log.cpp odometry_history.cpp)
 target_link_libraries(bisnav_maps PUBLIC bisnav_slam bisnav_mapping nlohmann_json::nlohmann_json
   PRIVATE bisnav_grid_io PkgConfig::SODIUM bisnav_warnings)
 # bisnavd (issue 7): server config, composition root (threads, sim backend, ApiBackend), executable.

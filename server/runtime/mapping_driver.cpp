@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <deque>
 #include <filesystem>
 #include <limits>
 
@@ -17,6 +16,7 @@
 #include "navigation/slam/odometry_prediction.hpp"
 #include "server/runtime/manual_driver.hpp"
 #include "server/runtime/map_store.hpp"
+#include "server/runtime/odometry_history.hpp"
 #include "server/runtime/yaml_view.hpp"
 #include "server/runtime/scan_observations.hpp"
 
@@ -80,8 +80,7 @@ class MappingDriver final : public ScenarioDriver {
     Eigen::Matrix3d q;
     const Pose2 d = odo_.take(&q);
     odom_pose_ = odom_pose_ * d;
-    history_.push_back({in.t, odom_pose_});
-    while (history_.size() > 64) history_.pop_front();
+    history_.push(in.t, odom_pose_);
     primary_->predict(d, q);
     if (other_) other_->predict(d, q);
     if (in.scan) processScan(*in.scan, in.t);
@@ -123,25 +122,9 @@ class MappingDriver final : public ScenarioDriver {
   }
 
  private:
-  // Odometry pose (own integration) at time t, interpolated between ticks.
-  Pose2 odomAt(double t) const {
-    if (history_.empty()) return odom_pose_;
-    if (t <= history_.front().first) return history_.front().second;
-    for (std::size_t k = 1; k < history_.size(); ++k) {
-      if (history_[k].first >= t) {
-        const auto& [t0, p0] = history_[k - 1];
-        const auto& [t1, p1] = history_[k];
-        const double a = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
-        const Pose2 rel = p0.inverse() * p1;
-        return p0 * Pose2{a * rel.x, a * rel.y, a * rel.theta};
-      }
-    }
-    return odom_pose_;
-  }
-
   void processScan(const LaserScan& scan, double /*t*/) {
     ++scans_;
-    const Pose2 now_from_stamp = odom_pose_.inverse() * odomAt(scan.stamp);
+    const Pose2 now_from_stamp = odom_pose_.inverse() * history_.at(scan.stamp).value_or(odom_pose_);
     auto ex = extractReflectors(scan, extract_);
     if (!ex.ok()) {
       ++scans_skipped_;
@@ -175,7 +158,7 @@ class MappingDriver final : public ScenarioDriver {
   std::shared_ptr<const VehicleModel> model_;
   OdometryIntegrator odo_;
   Pose2 odom_pose_;
-  std::deque<std::pair<double, Pose2>> history_;
+  OdometryHistory history_;  // own odometry poses of the last ticks
   std::unique_ptr<LandmarkSlam> primary_, other_;
   ObstacleMap map_;
   ExtractorOptions extract_;

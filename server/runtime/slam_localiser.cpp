@@ -26,24 +26,6 @@ SlamLocaliser::SlamLocaliser(std::shared_ptr<const VehicleModel> model, const La
   map_from_odom_ = start_in_map;  // odometry frame = the vehicle frame at start
 }
 
-Pose2 SlamLocaliser::odomAt(double t) const {
-  if (hist_n_ == 0) return own_odom_;
-  auto at = [&](std::size_t k) -> const std::pair<double, Pose2>& {  // k = 0 oldest
-    return history_[(hist_head_ + kHistory - hist_n_ + k) % kHistory];
-  };
-  if (t <= at(0).first) return at(0).second;
-  for (std::size_t k = 1; k < hist_n_; ++k) {
-    if (at(k).first >= t) {
-      const auto& [t0, p0] = at(k - 1);
-      const auto& [t1, p1] = at(k);
-      const double a = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
-      const Pose2 rel = p0.inverse() * p1;
-      return p0 * Pose2{a * rel.x, a * rel.y, a * rel.theta};
-    }
-  }
-  return own_odom_;
-}
-
 void SlamLocaliser::correct(double t, const OdometrySample& odometry, const OdometryPose& odometry_pose,
                             const LaserScan* scan) {
   const auto w0 = std::chrono::steady_clock::now();
@@ -51,13 +33,11 @@ void SlamLocaliser::correct(double t, const OdometrySample& odometry, const Odom
   Eigen::Matrix3d q;
   const Pose2 d = odo_.take(&q);
   own_odom_ = own_odom_ * d;
-  history_[hist_head_] = {t, own_odom_};
-  hist_head_ = (hist_head_ + 1) % kHistory;
-  if (hist_n_ < kHistory) ++hist_n_;
+  history_.push(t, own_odom_);
   slam_->predict(d, q);
   if (scan) {
     ++scans_;
-    const Pose2 now_from_stamp = own_odom_.inverse() * odomAt(scan->stamp);
+    const Pose2 now_from_stamp = own_odom_.inverse() * history_.at(scan->stamp).value_or(own_odom_);
     auto ex = extractReflectors(*scan, extract_);
     if (!ex.ok()) {
       ++scans_skipped_;

@@ -13,7 +13,6 @@
 //   * update(...)   the Localiser port inside the tick: map_from_odom (set by the last correct())
 //                   composed with the current dead-reckoned pose. No allocation, no filter work.
 // Frames: map frame = the saved map's frame; poses of R. Thread-safety: one owner thread.
-#include <array>
 #include <memory>
 #include <string>
 
@@ -23,6 +22,7 @@
 #include "navigation/slam/landmark_slam.hpp"
 #include "navigation/slam/odometry_prediction.hpp"
 #include "server/runtime/mission_runner.hpp"
+#include "server/runtime/odometry_history.hpp"
 
 namespace bisnav {
 
@@ -54,17 +54,13 @@ class SlamLocaliser final : public Localiser {
   std::size_t lastMatched() const { return last_matched_; }
 
  private:
-  Pose2 odomAt(double t) const;
-
   std::string name_;
   std::unique_ptr<LandmarkSlam> slam_;
   OdometryIntegrator odo_;
   ExtractorOptions extract_;
   Pose2 own_odom_;                       // own integration of the samples (for the history)
   Pose2 map_from_odom_;
-  static constexpr std::size_t kHistory = 32;
-  std::array<std::pair<double, Pose2>, kHistory> history_{};
-  std::size_t hist_n_ = 0, hist_head_ = 0;
+  OdometryHistory history_;              // own odometry poses of the last ticks
   double last_correction_us_ = 0.0;
   std::size_t scans_ = 0, scans_skipped_ = 0, last_matched_ = 0;
 };

@@ -11,6 +11,7 @@
 #include "navigation/perception/landmark_extractor.hpp"
 #include "navigation/slam/landmark_slam.hpp"
 #include "navigation/slam/odometry_prediction.hpp"
+#include "server/runtime/odometry_history.hpp"
 #include "server/runtime/scan_observations.hpp"
 
 namespace bisnav {
@@ -57,7 +58,7 @@ struct SlamWorker::Impl {
   std::unique_ptr<ObstacleMap> building;  // guarded by mu while swapped
   bool have_odom = false;
   Pose2 last_odom;
-  std::deque<std::pair<double, Pose2>> history;  // (t, odom pose) of the last ticks
+  OdometryHistory history;  // (t, odom pose) of the last ticks
   double last_assoc_t = -1e9;
 
   // ---- shared (mu)
@@ -74,21 +75,6 @@ struct SlamWorker::Impl {
   bool want_reloc = false;
   std::optional<Result<Pose2>> reloc_result;
   std::thread thread;
-
-  Pose2 odomAt(double t, const Pose2& now) const {
-    if (history.empty() || t >= history.back().first) return now;
-    if (t <= history.front().first) return history.front().second;
-    for (std::size_t k = 1; k < history.size(); ++k) {
-      if (history[k].first >= t) {
-        const auto& [t0, p0] = history[k - 1];
-        const auto& [t1, p1] = history[k];
-        const double a = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
-        const Pose2 rel = p0.inverse() * p1;
-        return p0 * Pose2{a * rel.x, a * rel.y, a * rel.theta};
-      }
-    }
-    return now;
-  }
 
   void loop() {
     for (;;) {
@@ -129,8 +115,7 @@ struct SlamWorker::Impl {
     }
     have_odom = true;
     last_odom = it.odom;
-    history.emplace_back(it.t, it.odom);
-    while (history.size() > 64) history.pop_front();
+    history.push(it.t, it.odom);
 
     if (set_mfo) slam->setPose(*set_mfo * it.odom, Eigen::Matrix3d::Identity() * 1e-4);
     if (set_map_pose) slam->setPose(*set_map_pose, Eigen::Matrix3d::Identity() * 1e-4);
@@ -153,7 +138,7 @@ struct SlamWorker::Impl {
     double update_ms = -1.0;
     if (it.scan) {
       const auto t0 = std::chrono::steady_clock::now();
-      const Pose2 now_from_stamp = it.odom.inverse() * odomAt(it.scan->stamp, it.odom);
+      const Pose2 now_from_stamp = it.odom.inverse() * history.at(it.scan->stamp).value_or(it.odom);
       auto ex = extractReflectors(*it.scan, extract);
       if (ex.ok()) {
         std::vector<LandmarkObservation> obs;
