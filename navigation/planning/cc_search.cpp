@@ -5,8 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <queue>
-#include <cstdio>
-#include <cstdlib>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -38,6 +36,9 @@ inline void stepFlat(FlatConfig& q, int dir, double k0, double k1, double ds) {
   q.kappa = k1;
 }
 
+// The search prunes on (x, y, heading) only: curvature and direction stay continuous state of
+// the node that got there first (hybrid A*); the goal tree keeps them in its key.
+constexpr std::uint64_t kSearchKeyMask = (std::uint64_t{1} << 48) - 1;
 constexpr double kSampleStep = 0.01;  // m, output spacing of the reconstructed primitives
 
 inline double towards(double k, double target, double dk) {
@@ -149,6 +150,7 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
                         const FlatConfig& goal, const CcSearchOptions& o, std::mt19937_64& rng,
                         const ConnectFn& connect, const std::function<bool()>& hard_stop) {
   CcSearchResult res;
+  using Item = std::pair<double, int>;
   const VehicleModel& model = lp.model();
   // Disc around H contained in the footprint (for step 1) and the bounding circle (fast clearance).
   const Vec2 h = model.flatPointBody(0.0);
@@ -159,8 +161,6 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
   }
   const double r_in = std::max(0.0, std::min({h.x() - xmin, xmax - h.x(), h.y() - ymin, ymax - h.y()}) -
                                         1.5 * field.geometry.resolution);
-  const Vec2 centre(0.5 * (xmin + xmax), 0.5 * (ymin + ymax));
-  const double r_out = 0.5 * std::hypot(xmax - xmin, ymax - ymin) + 0.1;  // + the checker's disc radius
   const HolonomicHeuristic hol(field, Vec2(goal.x, goal.y), r_in, std::max(field.geometry.resolution, 0.2));
   if (!hol.reachable(Vec2(start.x, start.y))) {
     res.unreachable = true;
@@ -169,13 +169,7 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
 
   // Integration step: body points move <= the check step per step.
   const double max_step = lp.step() / (1.0 + lp.radius() * o.kappa_max);
-  // Certified clearance: lower bound from the bounding circle first, the disc cover when needed.
-  auto clearance = [&](const FlatConfig& q) {
-    const Pose2 pose = lp.poseOf(q);
-    const double lb = field.at(pose * centre) - r_out;
-    if (lb >= lp.margin()) return lb;
-    return lp.clearance(q);
-  };
+  auto clearance = [&](const FlatConfig& q) { return lp.clearance(q); };  // certified (local_planner.hpp)
   // Integrates one primitive with its footprint check; false on collision.
   auto drive = [&](FlatConfig& q, int dir, double target, double sigma, double length, double* c_end) {
     const int n = substeps(length, max_step);
@@ -208,7 +202,7 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
   for (int j = -half; j <= half; ++j) targets.push_back(o.kappa_max * j / half);
   const double cell = o.xy_cell_m, hbin = 2.0 * kPi / std::max(8, o.heading_bins);
   const Vec2 org = field.geometry.origin;
-  auto key = [&](const FlatConfig& q, int dir) -> std::uint64_t {
+  auto keyAt = [&](const FlatConfig& q, int dir, double cell) -> std::uint64_t {
     const auto ix = static_cast<std::uint64_t>(std::max(0.0, std::floor((q.x - org.x()) / cell)));
     const auto iy = static_cast<std::uint64_t>(std::max(0.0, std::floor((q.y - org.y()) / cell)));
     double t = std::fmod(q.tau + 2.0 * kPi, 2.0 * kPi);
@@ -218,6 +212,7 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
     return (ix & 0xFFFFF) | ((iy & 0xFFFFF) << 20) | (ih << 40) | ((ik & 0xFF) << 48) |
            (static_cast<std::uint64_t>(dir > 0) << 56) | (static_cast<std::uint64_t>(dir != 0) << 57);
   };
+  auto key = [&](const FlatConfig& q, int dir) { return keyAt(q, dir, cell) & kSearchKeyMask; };
   // "Search again": a seeded, smooth perturbation of the edge cost per coarse cell.
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const double noise_cell = 2.0;
@@ -237,7 +232,6 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
   nodes.reserve(4096);
   std::unordered_map<std::uint64_t, double> best;
   std::unordered_set<std::uint64_t> closed;
-  using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   Node root;
   root.q = start;
@@ -259,23 +253,33 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
   };
   std::vector<GoalNode> gtree{GoalNode{goal, -1, 0, 0.0f, 0.0f, 0.0f, 0.0}};
   {
-    std::unordered_set<std::uint64_t> seen{key(goal, 0)};
-    const double tk[3] = {-o.kappa_max, 0.0, o.kappa_max};
-    for (std::size_t i = 0; i < gtree.size() && gtree.size() < static_cast<std::size_t>(o.goal_tree_nodes); ++i) {
-      if (hard_stop()) break;
+    // Pruned on a lattice finer than one tree primitive, so that a straight chain out of a slot
+    // is not cut where two of its nodes share a search cell.
+    const double tree_len = std::clamp(o.primitive_m / 4.0, 0.15, 0.4);  // short: room is scarce at a tight goal
+    const double tree_cell = 0.5 * tree_len;
+    std::unordered_set<std::uint64_t> seen{keyAt(goal, 0, tree_cell)};
+    const double tk[5] = {-o.kappa_max, -0.5 * o.kappa_max, 0.0, 0.5 * o.kappa_max, o.kappa_max};
+    // Best-first towards the start (cost + straight-line distance to it), so the tree grows out of
+    // a slot towards where the search comes from rather than filling the slot.
+    auto toStart = [&](const FlatConfig& q) { return std::hypot(q.x - start.x, q.y - start.y); };
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> gopen;
+    gopen.push({toStart(goal), 0});
+    while (!gopen.empty() && gtree.size() < static_cast<std::size_t>(o.goal_tree_nodes) && !hard_stop()) {
+      const std::size_t i = static_cast<std::size_t>(gopen.top().second);
+      gopen.pop();
       for (int gd = 1; gd >= -1; gd -= 2) {
         if (gd > 0 && !o.allow_reverse) continue;  // arriving in reverse needs reverse
         for (const double t : tk) {
           const GoalNode par = gtree[i];
           FlatConfig q = par.q;
           double c_end = 0.0;
-          if (!drive(q, gd, t, o.sigma_max, o.primitive_m, &c_end)) continue;
-          if (!seen.insert(key(q, gd)).second) continue;
-          double cost = o.primitive_m * (gd > 0 ? o.reverse_factor : 1.0);
+          if (!drive(q, gd, t, o.sigma_max, tree_len, &c_end)) continue;
+          if (!seen.insert(keyAt(q, gd, tree_cell)).second) continue;
+          double cost = tree_len * (gd > 0 ? o.reverse_factor : 1.0);
           if (par.gen_dir != 0 && par.gen_dir != gd) cost += o.cusp_penalty_m;
           gtree.push_back(GoalNode{q, static_cast<int>(i), gd, static_cast<float>(t),
-                                   static_cast<float>(o.sigma_max), static_cast<float>(o.primitive_m), par.g + cost});
-          if (gtree.size() >= static_cast<std::size_t>(o.goal_tree_nodes)) break;
+                                   static_cast<float>(o.sigma_max), static_cast<float>(tree_len), par.g + cost});
+          gopen.push({par.g + cost + toStart(q), static_cast<int>(gtree.size() - 1)});
         }
       }
     }
@@ -298,14 +302,14 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
     // Analytic expansion: try the steering method to the goal, more often near it.
     // (Far from the goal a connection is costly and almost always blocked: only within range.)
     const double h_goal = (cur.f - cur.g) / o.heuristic_weight;
-    const long every = std::clamp(static_cast<long>(h_goal / 2.0), 3L, 12L);
+    const long every = std::clamp(static_cast<long>(h_goal), 4L, 20L);
     if (h_goal <= o.connect_range_m && expansions % every == 0) {
       // The goal, then the nearest tree targets (position + heading distance, + their cost to go).
       std::vector<std::pair<double, int>> cand;
       for (const int t : targets_k0) {
         const FlatConfig& tq = gtree[static_cast<std::size_t>(t)].q;
         const double d = std::hypot(tq.x - cur.q.x, tq.y - cur.q.y) + lp.radius() * std::abs(angleDiff(tq.tau, cur.q.tau));
-        cand.push_back({t == 0 ? -1.0 : d + gtree[static_cast<std::size_t>(t)].g, t});
+        cand.push_back({t == 0 ? -1.0 : d + 0.2 * gtree[static_cast<std::size_t>(t)].g, t});
       }
       const std::size_t tries = std::min<std::size_t>(cand.size(), 1 + static_cast<std::size_t>(o.goal_tree_tries));
       std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(tries), cand.end());
@@ -360,7 +364,6 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
     }
   }
   res.expansions = expansions;
-  if (std::getenv("CCS_DEBUG")) std::fprintf(stderr, "ccSearch: %ld expansions, %zu nodes, found %d\n", expansions, nodes.size(), final_node >= 0);
   if (final_node < 0) return res;
   std::vector<int> chain;
   for (int i = final_node; i >= 0; i = nodes[static_cast<std::size_t>(i)].parent) chain.push_back(i);

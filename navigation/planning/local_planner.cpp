@@ -21,6 +21,36 @@ LocalPlanner::LocalPlanner(const VehicleModel& model, const FootprintChecker& ch
   radius_ = 0.0;
   for (const Vec2& c : model.params().footprint) radius_ = std::max(radius_, (c - h).norm());
   if (radius_ <= 0.0) radius_ = 2.0;
+  // Bounding circles along the long axis (about one per car width), each covering the checker's
+  // discs nearest to it.
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (const Vec2& d : checker_.discCentres()) {
+    xmin = std::min(xmin, d.x()); xmax = std::max(xmax, d.x());
+    ymin = std::min(ymin, d.y()); ymax = std::max(ymax, d.y());
+  }
+  if (checker_.discCentres().empty()) return;
+  const double lx = xmax - xmin, ly = ymax - ymin;
+  const int n = std::clamp(static_cast<int>(std::ceil(std::max(lx, ly) / std::max(1e-3, std::min(lx, ly)))), 1, 6);
+  for (int i = 0; i < n; ++i) {
+    const double u = (i + 0.5) / n;
+    circles_.push_back(lx >= ly ? Vec2(xmin + u * lx, 0.5 * (ymin + ymax)) : Vec2(0.5 * (xmin + xmax), ymin + u * ly));
+  }
+  circle_r_.assign(circles_.size(), 0.0);
+  for (const Vec2& d : checker_.discCentres()) {
+    std::size_t b = 0;
+    for (std::size_t i = 1; i < circles_.size(); ++i)
+      if ((d - circles_[i]).norm() < (d - circles_[b]).norm()) b = i;
+    circle_r_[b] = std::max(circle_r_[b], (d - circles_[b]).norm() + checker_.discRadius());
+  }
+}
+
+double LocalPlanner::clearance(const FlatConfig& q) const {
+  const Pose2 pose = poseOf(q);
+  const DistanceField& f = checker_.field();
+  double lb = 1e300;
+  for (std::size_t i = 0; i < circles_.size(); ++i) lb = std::min(lb, f.at(pose * circles_[i]) - circle_r_[i]);
+  if (lb >= margin_ && std::isfinite(lb)) return lb;
+  return checker_.clearance(pose);
 }
 
 bool LocalPlanner::connect(const FlatConfig& a, const FlatConfig& b, LocalSegment* out) const {

@@ -40,7 +40,8 @@ Planner::~Planner() = default;
 
 namespace {
 
-constexpr double kConnectSlack = 0.10;  // m, how far a CC realisation may leave its RS word's sweep
+constexpr double kConnectSlack = 0.02;  // m, how far a CC realisation may leave its RS word's sweep
+constexpr double kFlicMaxTurning = 1.0;  // rad, total |turning| of an RS word below which §6.2 curves are tried  // m, how far a CC realisation may leave its RS word's sweep
 
 std::string fmt(const char* f, double a, double b = 0, double c = 0) {
   char buf[200];
@@ -150,11 +151,15 @@ PlanResult Planner::plan(const PlanRequest& req) const {
     // Cheap filter first: the realisation stays within a few cm of its RS word, so a word that
     // collides with room to spare is not realised at all.
     if (!planning_internal::wordValid(lp, a0, word, options_.safety_margin_m - kConnectSlack)) return {};
+    double turning = 0.0;
+    for (const CurvatureSegment& c : word) turning += std::abs(c.kappa) * c.length;
     for (int attempt = 0; attempt < 3; ++attempt) {
       std::vector<FlatPoint> pts;
       if (attempt == 0) pts = ccRealise(a, b, word, cc_smooth);
       else if (attempt == 1) pts = ccRealise(a, b, word, cc_sharp);
       else {
+        // The §6.2 curves serve the near-straight words the realisation misses; costly, so only those.
+        if (turning > kFlicMaxTurning) return {};
         const FlatLocalPath local(a, b);
         if (local.degenerate()) return {};
         double regularity = 0.0;
@@ -163,10 +168,15 @@ PlanResult Planner::plan(const PlanRequest& req) const {
         if (!options_.allow_reverse && local.direction() < 0) return {};
       }
       if (pts.empty()) continue;
+      // Every <= check step of body motion, or later where the certified clearance allows it.
       bool free = true;
+      double budget = 0.0;
       for (std::size_t k = 0; k < pts.size() && free; ++k) {
-        if (k % check_every != 0 && k + 1 != pts.size()) continue;
-        free = lp.clearance(pts[k].config()) >= options_.safety_margin_m;
+        if (k > 0) budget -= (pts[k].s - pts[k - 1].s) * (1.0 + lp.radius() * std::abs(pts[k].kappa));
+        if (budget > 0.0 && k + 1 != pts.size()) continue;
+        const double c = lp.clearance(pts[k].config());
+        free = c >= options_.safety_margin_m;
+        budget = std::max(lp.step(), c - options_.safety_margin_m);
       }
       if (free) return pts;
       ++collided;
@@ -213,8 +223,8 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   if (cancelled()) return finish(PlanStatus::kCancelled, "planning cancelled");
   std::vector<FlatPoint> path = planning_internal::joinLegs(sr.legs);
   double min_c = 1e300;
-  for (std::size_t k = 0; k < path.size(); k += check_every) min_c = std::min(min_c, lp.clearance(path[k].config()));
-  min_c = std::min(min_c, lp.clearance(path.back().config()));
+  for (std::size_t k = 0; k < path.size(); k += check_every) min_c = std::min(min_c, lp.exactClearance(path[k].config()));
+  min_c = std::min(min_c, lp.exactClearance(path.back().config()));
   if (min_c < options_.safety_margin_m)  // never: every leg was checked; kept as a guard
     return finish(PlanStatus::kNoPath, fmt("internal: path clearance %.3f m below the margin", min_c));
 

@@ -1,26 +1,33 @@
 #pragma once
 // bisnav motion planner: the paper's two-step scheme in the flat-output space (paper §2.3-2.5,
-// technical-notes §6), with a curvature-continuous Reeds-Shepp steering method (§6.2 mitigation).
+// technical-notes §6), curvature-continuous by construction.
 //
-//   1. Topology: OMPL ReedsSheppStateSpace (radius rs_radius_factor / kappa_max, > the minimum so
-//      the clothoid transitions fit) + RRTConnect, per-plan seeded sampler, footprint checked along
-//      each RS word at the segment's curvature (internal/rs_search.hpp). A direct RS word is tried
-//      first.
-//   2. Smoothing: greedy vertex reduction + random shortcuts between points along the chain, with
-//      RS words (iteration count, seeded).
-//   3. Approximation by a curvature-continuous path (cc_path.hpp): the RS words are realised with
-//      clothoid transitions (box-smoothed curvature, |dkappa/ds| <= sigma_max, cusps only at
-//      direction changes with kappa continuous, exact end configurations by Newton on the segment
-//      lengths); groups of words grow until the realisation converges and is collision-free
-//      (checked every <= check_step_m of body motion).
-//   4. Speed profile (speed_profile.hpp, §6.3).
-// Why not the §6.2 canonical-curve combination ("flic", steering.hpp, kept with its tests): it has
-// no topological property for generic neighbours, so subdivision stalled on tight manoeuvres (the
-// previous version solved 4/10 TPCAP cases). Why not a full CC-Steer (Fraichard & Scheuer 2004,
-// 48 CC-RS families): not enough time; the realisation here reuses OMPL's RS words instead, and
-// has NO proof of the topological property (docs/planner.md lists where it fails).
-// Determinism: the stages are budgeted by iteration counts; the time budget and the cancel flag
-// are hard stops only (TIMEOUT / CANCELLED). Same seed -> same path.
+//   0. Validation: NaN, outside the map, start/goal in collision (with the clearance), 0x0 map,
+//      phi_max = 0, and no free corridor for the disc the footprint contains around H (NO_PATH in ms).
+//   1. Holonomic step: Dijkstra distance-to-goal of H over a coarse grid of the cells where that
+//      disc fits (the path "ignoring the non-holonomic constraints"; internal/cc_search.hpp).
+//   2. Approximation by feasible sub-paths: a best-first search in q = (x_H, y_H, tau, kappa) whose
+//      edges are clothoid-then-arc primitives of the flat output (|kappa| <= kappa_max, |dkappa/ds|
+//      <= sigma_max, kappa continuous also at cusps), guided by max(holonomic distance, Reeds-Shepp
+//      distance) and pruned on an (x, y, heading) lattice (hybrid A*). The goal is reached exactly by
+//      the steering method (below) from search nodes to the goal or to a small tree of primitives
+//      driven out of the goal (for goals in slots).
+//   3. Steering method: the curvature-continuous realisation of the Reeds-Shepp word (OMPL's RS
+//      formulae; cc_path.hpp: box-smoothed curvature = clothoid transitions, Newton on the segment
+//      lengths, endpoints exact), with the §6.2 canonical curves (steering.hpp) for near-straight
+//      words; every result is footprint-checked.
+//   4. Smoothing: shortcuts with the steering method between waypoints of the chain (paper §2.4),
+//      kept when cheaper (length, reverse, cusps, fast transitions).
+//   5. Speed profile (speed_profile.hpp, §6.3).
+// Why a primitive search rather than subdividing one holonomic path with the steering method
+// (§6.1 as written): the subdivision terminates only with a steering method that has the
+// topological property; neither the §6.2 curves (degenerate for lateral offsets) nor the CC-RS
+// realisation (no proof, deviates near obstacles) has it, and both stalled in tight places (3/10
+// TPCAP cases). Here every edge is feasible by construction; the steering method is needed only
+// for the last metres, where the goal tree gives it room. The holonomic path still comes first and
+// guides the search (paper step 1).
+// Determinism: the search is budgeted by expansions; the time budget and the cancel flag are hard
+// stops only (TIMEOUT / CANCELLED). Same seed -> same path; another seed perturbs the edge costs.
 //
 // Frames and units: map frame, metres, radians, seconds. Poses are of R (rear-axle mid-point).
 // Thread-safety: a Planner is immutable after construction; plan() is const, re-entrant and may run
@@ -60,12 +67,10 @@ struct PlannerOptions {
   double a_lat_max = 0.0;       // m/s^2
   double phi_rate_max = 0.0;    // rad/s
   double kappa_margin = 0.98;   // local paths must keep |kappa| <= kappa_margin * kappaMax()
-  int smoothing_iterations = 150;  // RS shortcut attempts (count, not time: deterministic)
-  double min_subdivision_m = 0.10;  // unused since the CC-RS pipeline (kept for API stability)
+  int smoothing_iterations = 60;   // shortcut connections tried (count, not time: deterministic)
   bool allow_reverse = true;
-  double rs_radius_factor = 1.1;    // RS topology radius = factor / (kappa_margin * kappaMax)
-  long search_iterations = 20000;   // RRTConnect iterations per attempt (deterministic budget)
-  int max_attempts = 6;             // searches with fresh draws of the same per-plan RNG
+  double rs_radius_factor = 1.1;    // steering-method RS radius = factor / (kappa_margin * kappaMax)
+  long search_iterations = 20000;   // search expansions (deterministic budget)
   double cc_step_m = 0.01;          // sample spacing of the curvature-continuous path
   // sigma_max = |dkappa/ds| bound = kappa'(0) * phi_rate_max / this speed (m/s): the speed at which
   // the clothoid transitions are driven with phi_dot = phi_rate_max (the speed profile slows there).

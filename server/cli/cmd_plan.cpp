@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "navigation/mapping/distance_field.hpp"
@@ -79,7 +80,7 @@ std::optional<double> pickHeading(const FootprintChecker& c, const Vec2& p, cons
 
 int runBench(int argc, char** argv) {
   Args a(argc, argv, {"json"}, {"tpcap", "movingai"});
-  a.allowOnly({"tpcap", "movingai", "cell", "limit", "vehicle", "runs", "baseline", "json", "budget-ms", "seed"});
+  a.allowOnly({"tpcap", "movingai", "cell", "limit", "vehicle", "runs", "baseline", "json", "budget-ms", "seed", "export-maps"});
   if (a.has("tpcap") == a.has("movingai")) throw UsageError("give exactly one of --tpcap <files...> or --movingai <map> <scen>");
   if (a.str("baseline", "ompl-rs") != "ompl-rs") throw UsageError("--baseline: only ompl-rs is available");
   auto model = loadModel(a);
@@ -91,6 +92,11 @@ int runBench(int argc, char** argv) {
     for (const std::string& f : a.multi("tpcap")) {
       auto tc = readTpcapCase(f);
       if (!tc.ok()) throw std::runtime_error(tc.error().toString());
+      if (a.has("export-maps")) {  // the case's grid as ROS map_server PGM + YAML, for inspection
+        const std::string stem = std::filesystem::path(f).stem().string();
+        const Status st = writeRosMap(tc->grid, a.str("export-maps") + "/" + stem + ".yaml");
+        if (!st.ok()) throw std::runtime_error(st.error().toString());
+      }
       cases.push_back({f, std::make_shared<const DistanceField>(buildDistanceField(tc->grid)), tc->start, tc->goal});
     }
   } else {

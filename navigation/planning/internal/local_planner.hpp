@@ -22,7 +22,12 @@ class LocalPlanner {
   LocalPlanner(const VehicleModel& model, const FootprintChecker& checker, const PlannerOptions& o);
 
   Pose2 poseOf(const FlatConfig& q) const { return model_.fromFlat(q).pose(); }
-  double clearance(const FlatConfig& q) const { return checker_.clearance(poseOf(q)); }
+  // Certified clearance for validity tests: a lower bound from a few bounding circles along the car
+  // (dist(centre) - radius, the distance field being 1-Lipschitz) when that bound already clears
+  // the margin, else the exact disc-cover clearance. So clearance(q) >= margin <=> the footprint
+  // clears the margin, and the value never exceeds the exact clearance.
+  double clearance(const FlatConfig& q) const;
+  double exactClearance(const FlatConfig& q) const { return checker_.clearance(poseOf(q)); }
   bool valid(const FlatConfig& q) const { return clearance(q) >= margin_; }
 
   // Steering-method local path from a to b: admissible and collision-free (checked every step_m).
@@ -37,11 +42,14 @@ class LocalPlanner {
   bool allowReverse() const { return allow_reverse_; }
   double margin() const { return margin_; }
   const VehicleModel& model() const { return model_; }
+  const FootprintChecker& checker() const { return checker_; }
 
  private:
   const VehicleModel& model_;
   const FootprintChecker& checker_;
   double kappa_max_, dkappa_max_, step_, radius_, margin_;
+  std::vector<Vec2> circles_;        // bounding circle centres, body frame (R origin)
+  std::vector<double> circle_r_;     // their radii
   bool allow_reverse_;
 };
 

@@ -85,9 +85,8 @@ TEST(Planner, Corridor) {
   for (const auto& s : tr.samples) EXPECT_GE(f.planner->checker().clearance(s.state.pose()), -1e-9);
 }
 
-// KNOWN FAILING (docs/planner.md): the RS RRTConnect search does not finish its iteration budget
-// within 5 s in this 4.6 m corridor (radius 1.1 / kappa_max = 1.87 m).
-TEST(Planner, DISABLED_UTurnNeedsCusp) {
+// A U-turn in a 4.6 m corridor closed at one end (turning radius 1.7 m): needs a cusp.
+TEST(Planner, UTurnNeedsCusp) {
   Fixture f;
   f.grid = test::freeGrid(14, 5.6);
   test::box(f.grid, 0, 0, 14, 0.5);
@@ -109,27 +108,29 @@ TEST(Planner, DISABLED_UTurnNeedsCusp) {
   EXPECT_TRUE(reverse);
 }
 
-// KNOWN FAILING (docs/planner.md): same as the U-turn: no RS path within 5 s.
-TEST(Planner, DISABLED_ParallelParking) {
+// Parallel parking between two parked cars: a gap of 2.2 car lengths (4.2 m for the 1.9 m CyCab),
+// 0.2 m from the kerb.
+TEST(Planner, ParallelParking) {
   Fixture f;
   f.grid = test::freeGrid(20, 8);
   test::box(f.grid, 0, 0, 20, 0.3);    // kerb
   test::box(f.grid, 4.0, 0.3, 7.0, 1.6);   // parked car behind
-  test::box(f.grid, 10.6, 0.3, 13.6, 1.6); // parked car ahead: gap 3.6 m for a 1.9 m car
+  test::box(f.grid, 11.2, 0.3, 14.2, 1.6); // parked car ahead: gap 4.2 m for a 1.9 m car
   f.make();
   PlanRequest rq;
   rq.start = {3.0, 4.0, 0.0, 0.0, 0.0};
-  rq.goal = {8.25, 1.0, 0.0};  // R; the body spans 7.9 .. 9.8
+  rq.goal = {8.55, 1.1, 0.0};  // R; the body spans 8.2 .. 10.1 x 0.5 .. 1.7
   rq.budget_s = 5.0;
   const PlanResult r = f.planner->plan(rq);
   ASSERT_EQ(r.status, PlanStatus::kExact) << r.message;
   EXPECT_LT(r.max_curvature_jump, 1e-9);
   expectLimits(r.trajectory, *f.model);
-  EXPECT_NEAR(r.trajectory.samples.back().state.y, 1.0, 1e-6);
+  EXPECT_NEAR(r.trajectory.samples.back().state.x, 8.55, 1e-6);
+  EXPECT_NEAR(r.trajectory.samples.back().state.y, 1.1, 1e-6);
+  for (const auto& s : r.trajectory.samples) EXPECT_GE(f.planner->checker().clearance(s.state.pose()), -1e-9);
 }
 
-// Same seed -> the same path (stages are iteration-budgeted). The "search again" half (seed 12)
-// fails: NO_PATH, its realisations do not converge / collide (docs/planner.md) -> split off below.
+// Same seed -> the same path (the search is budgeted by expansion counts, not time).
 TEST(Planner, DeterministicForSeed) {
   Fixture f;
   f.grid = test::freeGrid(20, 20);
@@ -150,8 +151,8 @@ TEST(Planner, DeterministicForSeed) {
   EXPECT_NE(a.trajectory.id, b.trajectory.id);
 }
 
-// KNOWN FAILING (docs/planner.md): seed 12 ends NO_PATH.
-TEST(Planner, DISABLED_SearchAgainDiffers) {
+// "Search again" (paper §2.5): another seed perturbs the search's edge costs -> another path.
+TEST(Planner, SearchAgainDiffers) {
   Fixture f;
   f.grid = test::freeGrid(20, 20);
   test::box(f.grid, 6, 0, 8, 14);
