@@ -168,21 +168,33 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
   }
 
   // Integration step: body points move <= the check step per step.
-  const double max_step = lp.step() / (1.0 + lp.radius() * o.kappa_max);
+  const double max_step = lp.step() / (1.0 + lp.radius() * o.kappa_max + lp.shiftPerKappa() * o.sigma_max);
   auto clearance = [&](const FlatConfig& q) { return lp.clearance(q); };  // certified (local_planner.hpp)
   // Integrates one primitive with its footprint check; false on collision.
   auto drive = [&](FlatConfig& q, int dir, double target, double sigma, double length, double* c_end) {
     const int n = substeps(length, max_step);
     const double ds = length / n;
-    double budget = 0.0;  // body motion allowed before the next check
+    double budget = 0.0;  // body motion certainly free from the last check (freeMotion)
     for (int i = 1; i <= n; ++i) {
+      const FlatConfig q0 = q;
       const double k0 = q.kappa, k1 = towards(k0, target, sigma * ds);
       stepFlat(q, dir, k0, k1, ds);
-      budget -= ds * (1.0 + lp.radius() * std::max(std::abs(k0), std::abs(k1)));
-      if (budget <= 0.0 || i == n) {
+      const double motion = ds * (1.0 + lp.radius() * std::max(std::abs(k0), std::abs(k1))) + lp.shiftPerKappa() * std::abs(k1 - k0);
+      // Checks inside the step where the free motion runs out (poses from q0, not chained, so the
+      // integration stays bit-identical to the reconstruction), and at the primitive's end.
+      double done = 0.0;  // fraction of this step covered
+      while (budget < motion * (1.0 - done)) {
+        done = std::min(1.0, done + budget / motion);
+        FlatConfig p = q0;
+        stepFlat(p, dir, k0, k0 + (k1 - k0) * done, ds * done);
+        budget = freeMotion(clearance(p), lp.margin());
+        if (budget < 0.0) return false;
+        if (done >= 1.0) break;
+      }
+      if (done < 1.0) budget -= motion * (1.0 - done);
+      if (i == n) {
         const double c = clearance(q);
         if (c < lp.margin()) return false;
-        budget = std::max(lp.step(), c - lp.margin());
         *c_end = c;
       }
     }

@@ -21,6 +21,18 @@ LocalPlanner::LocalPlanner(const VehicleModel& model, const FootprintChecker& ch
   radius_ = 0.0;
   for (const Vec2& c : model.params().footprint) radius_ = std::max(radius_, (c - h).norm());
   if (radius_ <= 0.0) radius_ = 2.0;
+  // H's displacement in the body frame per unit of kappa (finite differences over the steering
+  // range), plus the footprint's rotation about H is covered by radius_ * |dtau|.
+  {
+    const double pm = model.params().limits.phi_max;
+    const int n = 64;
+    for (int i = 0; i < n; ++i) {
+      const double p0 = -pm + 2.0 * pm * i / n, p1 = -pm + 2.0 * pm * (i + 1) / n;
+      const double dk = std::abs(model.flat(p1).kappa - model.flat(p0).kappa);
+      if (dk > 1e-12) shift_per_kappa_ = std::max(shift_per_kappa_, (model.flatPointBody(p1) - model.flatPointBody(p0)).norm() / dk);
+    }
+    shift_per_kappa_ *= 1.05;  // finite-difference safety
+  }
   // Bounding circles along the long axis (about one per car width), each covering the checker's
   // discs nearest to it.
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
@@ -40,7 +52,8 @@ LocalPlanner::LocalPlanner(const VehicleModel& model, const FootprintChecker& ch
     std::size_t b = 0;
     for (std::size_t i = 1; i < circles_.size(); ++i)
       if ((d - circles_[i]).norm() < (d - circles_[b]).norm()) b = i;
-    circle_r_[b] = std::max(circle_r_[b], (d - circles_[b]).norm() + checker_.discRadius());
+    // The bilinear interpolation of the distance samples is Lipschitz with constant <= sqrt(2).
+    circle_r_[b] = std::max(circle_r_[b], kFieldLipschitz * (d - circles_[b]).norm() + checker_.discRadius());
   }
 }
 

@@ -168,15 +168,29 @@ PlanResult Planner::plan(const PlanRequest& req) const {
         if (!options_.allow_reverse && local.direction() < 0) return {};
       }
       if (pts.empty()) continue;
-      // Every <= check step of body motion, or later where the certified clearance allows it.
+      // Certified sweep (local_planner.hpp): every pose between the checks clears the margin
+      // (poses between samples interpolated linearly: the samples are 1 cm apart).
       bool free = true;
       double budget = 0.0;
       for (std::size_t k = 0; k < pts.size() && free; ++k) {
-        if (k > 0) budget -= (pts[k].s - pts[k - 1].s) * (1.0 + lp.radius() * std::abs(pts[k].kappa));
-        if (budget > 0.0 && k + 1 != pts.size()) continue;
-        const double c = lp.clearance(pts[k].config());
-        free = c >= options_.safety_margin_m;
-        budget = std::max(lp.step(), c - options_.safety_margin_m);
+        if (k == 0) {
+          budget = planning_internal::freeMotion(lp.clearance(pts[0].config()), options_.safety_margin_m);
+          free = budget >= 0.0;
+          continue;
+        }
+        const FlatPoint &p0 = pts[k - 1], &p1 = pts[k];
+        const double motion = (p1.s - p0.s) * (1.0 + lp.radius() * std::max(std::abs(p0.kappa), std::abs(p1.kappa))) +
+                              lp.shiftPerKappa() * std::abs(p1.kappa - p0.kappa);
+        double done = 0.0;
+        while (free && budget < motion * (1.0 - done)) {
+          done = std::min(1.0, done + budget / std::max(motion, 1e-12));
+          const FlatConfig q{p0.p.x() + done * (p1.p.x() - p0.p.x()), p0.p.y() + done * (p1.p.y() - p0.p.y()),
+                             p0.tau + done * angleDiff(p1.tau, p0.tau), p0.kappa + done * (p1.kappa - p0.kappa)};
+          budget = planning_internal::freeMotion(lp.clearance(q), options_.safety_margin_m);
+          free = budget >= 0.0;
+          if (done >= 1.0) break;
+        }
+        if (done < 1.0) budget -= motion * (1.0 - done);
       }
       if (free) return pts;
       ++collided;

@@ -89,7 +89,7 @@ bool wordValid(const LocalPlanner& lp, const FlatConfig& a, const std::vector<Cu
       if (budget > 0.0 && !(i == n && &s == &word.back())) continue;
       const double c = lp.clearance(alongWord(q, one, s.length * i / n));
       if (c < min_clearance) return false;
-      budget = std::max(0.0, c - min_clearance);
+      budget = std::max(0.0, (c - min_clearance) / kFieldLipschitz);
     }
     q = alongWord(q, one, s.length);
   }

@@ -13,3 +13,4 @@ bisnav_add_bench(bench_kinematics SOURCES bench_kinematics.cpp LIBS bisnav_kinem
 bisnav_add_bench(bench_sim SOURCES bench_sim.cpp LIBS bisnav_simconfig bisnav_sim)
 bisnav_add_bench(bench_tick SOURCES bench_tick.cpp LIBS bisnav_mission_runner)
 bisnav_add_bench(bench_slam SOURCES bench_slam.cpp LIBS bisnav_slam)
+bisnav_add_bench(bench_plan SOURCES bench_plan.cpp LIBS bisnav_planning bisnav_distance_field bisnav_maps bisnav_simconfig bisnav_config)

@@ -1,6 +1,7 @@
 #pragma once
 // Private to bisnav_planning: the local planner (steering method + footprint check) shared by the
 // searches, smoothing and the baseline. No OMPL types.
+#include <algorithm>
 #include <functional>
 #include <random>
 #include <vector>
@@ -16,6 +17,20 @@ struct LocalSegment {
   double length = 0.0;
   double min_clearance = 0.0;
 };
+
+// Lipschitz constant of DistanceField::at (bilinear interpolation of a 1-Lipschitz distance): a
+// clearance c leaves (c - margin) / kFieldLipschitz of body motion certainly free.
+inline constexpr double kFieldLipschitz = 1.4142135623730951;
+// Sweeps: a pose passes with clearance >= margin; the next check comes after
+// (c - margin) / kFieldLipschitz of body motion (then every pose in between certainly clears the
+// margin), but at least kSweepMinStep (1 cm, five times finer than the 5 cm sampling of the
+// issue) so that a path grazing an obstacle costs a bounded number of checks.
+inline constexpr double kSweepMinStep = 0.01;  // m
+// Body motion to the next check after a pose of clearance c; negative when the pose collides.
+inline double freeMotion(double c, double margin) {
+  if (!(c >= margin)) return -1.0;
+  return std::max(kSweepMinStep, (c - margin) / kFieldLipschitz);
+}
 
 class LocalPlanner {
  public:
@@ -39,6 +54,10 @@ class LocalPlanner {
   double dkappaMax() const { return dkappa_max_; }
   double step() const { return step_; }
   double radius() const { return radius_; }
+  // Bound on the motion of any body point per unit of kappa change at fixed H (H moves in the body
+  // frame with the steering angle on a bi-steerable car): body motion <= ds (1 + radius |kappa|)
+  // + shift_per_kappa |dkappa|.
+  double shiftPerKappa() const { return shift_per_kappa_; }
   bool allowReverse() const { return allow_reverse_; }
   double margin() const { return margin_; }
   const VehicleModel& model() const { return model_; }
@@ -47,7 +66,7 @@ class LocalPlanner {
  private:
   const VehicleModel& model_;
   const FootprintChecker& checker_;
-  double kappa_max_, dkappa_max_, step_, radius_, margin_;
+  double kappa_max_, dkappa_max_, step_, radius_, margin_, shift_per_kappa_ = 0.0;
   std::vector<Vec2> circles_;        // bounding circle centres, body frame (R origin)
   std::vector<double> circle_r_;     // their radii
   bool allow_reverse_;
