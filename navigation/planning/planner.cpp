@@ -43,6 +43,12 @@ namespace {
 constexpr double kConnectSlack = 0.02;  // m, how far a CC realisation may leave its RS word's sweep
 constexpr double kFlicMaxTurning = 1.0;  // rad, total |turning| of an RS word below which §6.2 curves are tried  // m, how far a CC realisation may leave its RS word's sweep
 
+// Unique per plan (the path id the operator validates).
+std::uint64_t nextPathId(std::uint64_t seed) {
+  static std::atomic<std::uint64_t> counter{0};
+  return (seed << 32) ^ (counter.fetch_add(1) + 1);
+}
+
 std::string fmt(const char* f, double a, double b = 0, double c = 0) {
   char buf[200];
   std::snprintf(buf, sizeof buf, f, a, b, c);
@@ -102,6 +108,22 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   }
   const FlatConfig qs = model_->toFlat(s0), qg = model_->toFlat(gs);
 
+  // Already there (same pose and steering): a one-sample trajectory at standstill.
+  if (std::hypot(qg.x - qs.x, qg.y - qs.y) < 1e-6 && std::abs(angleDiff(qg.tau, qs.tau)) < 1e-6 &&
+      std::abs(qg.kappa - qs.kappa) < 1e-9) {
+    TrajectorySample smp;
+    smp.y = Vec2(qs.x, qs.y);
+    smp.tau = qs.tau;
+    smp.kappa = qs.kappa;
+    smp.state = s0;
+    smp.state.v = 0.0;
+    res.trajectory.dt = options_.dt;
+    res.trajectory.samples.push_back(smp);
+    res.trajectory.id = nextPathId(req.seed);
+    res.min_clearance_m = c_start;
+    res.stage = "at-goal";
+    return finish(PlanStatus::kExact, "already at the goal");
+  }
   LocalPlanner lp(*model_, checker_, options_);
   // Necessary condition: a corridor for the disc the footprint contains around H.
   {
@@ -263,9 +285,8 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   if (options_.phi_rate_max > 0) lim.phi_rate_max = options_.phi_rate_max;
   Result<Trajectory> traj = timeParameterise(path, *model_, lim, options_.dt);
   if (!traj.ok()) return finish(PlanStatus::kNoPath, "speed profile failed: " + traj.error().message);
-  static std::atomic<std::uint64_t> counter{0};
   res.trajectory = std::move(traj.value());
-  res.trajectory.id = (req.seed << 32) ^ (counter.fetch_add(1) + 1);
+  res.trajectory.id = nextPathId(req.seed);
   res.length_m = path.back().s;
   res.min_clearance_m = min_c;
   res.max_abs_curvature = max_k;

@@ -206,6 +206,22 @@ TEST(Planner, BadInput) {
   EXPECT_EQ(planStatusName(PlanStatus::kTimeout), "TIMEOUT");
 }
 
+// Start = goal: EXACT with one standstill sample (not a speed-profile error).
+TEST(Planner, AlreadyAtGoal) {
+  Fixture f;
+  f.grid = test::freeGrid(10, 10);
+  f.make();
+  PlanRequest rq;
+  rq.start = {5.0, 5.0, 0.3, 0.0, 0.0};
+  rq.goal = {5.0, 5.0, 0.3};
+  const PlanResult r = f.planner->plan(rq);
+  ASSERT_EQ(r.status, PlanStatus::kExact) << r.message;
+  ASSERT_EQ(r.trajectory.samples.size(), 1u);
+  EXPECT_EQ(r.trajectory.samples[0].state.v, 0.0);
+  EXPECT_NEAR(r.trajectory.samples[0].state.x, 5.0, 1e-9);
+  EXPECT_EQ(r.length_m, 0.0);
+}
+
 TEST(Planner, TimeoutWithinBudget) {
   Fixture f;
   // A narrow slot the car cannot turn into: connected for the disc test, infeasible in practice.
