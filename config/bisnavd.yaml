@@ -10,7 +10,7 @@ bisnavd:
     idle_timeout_s: 30
     upload_limit_mb: 32
     ws_queue: 16                     # messages per WebSocket client before old telemetry is dropped
-    nice: 5                          # nice of the networking (io) and auth threads: below the control thread
+    nice: 5                          # io + auth threads below the control thread when it cannot run SCHED_FIFO
     allowed_origins: [http://localhost:8080, http://127.0.0.1:8080, http://localhost:5173]
   auth:
     users_file: ../var/bisnavd/users.json

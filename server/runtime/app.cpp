@@ -42,9 +42,6 @@ AppImpl::AppImpl(ServerConfig cfg, ScenarioConfig sc, std::shared_ptr<const Vehi
   hub_->start();
   server_->on_upgrade = ws::makeUpgradeHandler(services_, hub_);
   refreshActiveMap();
-  net::post(auth_pool_, [n = cfg_.io_nice] {
-    if (auto st = setCurrentThreadNice(n); !st) spdlog::warn("auth worker: {}", st.error().message);
-  });
   if (auto active = maps_.active()) {
     (void)wf_.apply(ev::ActivateMap{*active}, 0.0);
     mission_state_.store(wf_.state());
@@ -84,9 +81,28 @@ int AppImpl::run() {
   });
   control_thread_ = std::thread([this] { controlLoop(); });
   planner_thread_ = std::thread([this] { plannerLoop(); });
-  // This thread runs the io_context (HTTP + WebSocket serialisation and writes): below the control
-  // thread. Set after the workers were spawned (threads inherit the creator's nice value).
-  if (auto st = setCurrentThreadNice(cfg_.io_nice); !st) spdlog::warn("io thread: {}", st.error().message);
+  // The control thread above everything else: SCHED_FIFO when permitted. Else it stays SCHED_OTHER
+  // and the networking threads are niced below it instead (http.nice). With SCHED_FIFO they keep
+  // nice 0: the control thread preempts them anyway, and a nice value would only make the REST/WS
+  // latency lose against unrelated processes of the machine.
+  bool rt = false;
+  if (cfg_.control_rt_priority > 0) {
+    if (auto st = setThreadFifo(control_thread_.native_handle(), cfg_.control_rt_priority); !st) {
+      spdlog::warn("control thread: {} ({}); falling back to normal scheduling with the networking threads at nice {}",
+                   st.error().message, st.error().details, cfg_.io_nice);
+    } else {
+      rt = true;
+    }
+  }
+  realtime_.store(rt);
+  spdlog::info("control thread: {}", rt ? "SCHED_FIFO " + std::to_string(cfg_.control_rt_priority) : std::string("SCHED_OTHER"));
+  if (!rt) {
+    // This thread runs the io_context (HTTP + WebSocket); the auth worker likewise.
+    if (auto st = setCurrentThreadNice(cfg_.io_nice); !st) spdlog::warn("io thread: {}", st.error().message);
+    net::post(auth_pool_, [n = cfg_.io_nice] {
+      if (auto st = setCurrentThreadNice(n); !st) spdlog::warn("auth worker: {}", st.error().message);
+    });
+  }
   spdlog::info("io thread: {}", currentThreadSchedule());
   ioc_.run();
   shutdownWorkers();

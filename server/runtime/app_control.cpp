@@ -7,14 +7,7 @@
 namespace bisnav::detail {
 
 void AppImpl::controlLoop() {
-  if (cfg_.control_rt_priority > 0) {
-    if (auto st = setCurrentThreadFifo(cfg_.control_rt_priority); !st) {
-      spdlog::warn("control thread: {} ({}); falling back to normal scheduling: the tick timing then depends on the "
-                   "load of the networking threads", st.error().message, st.error().details);
-    }
-  }
-  realtime_.store(currentThreadSchedule().rfind("SCHED_FIFO", 0) == 0);
-  spdlog::info("control thread: {}", currentThreadSchedule());
+  // Scheduling: run() sets SCHED_FIFO on this thread (or logs the fallback) right after creating it.
   const double dt = cfg_.control_period_s;
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(dt));
   auto next = std::chrono::steady_clock::now();

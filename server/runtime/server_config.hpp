@@ -5,7 +5,7 @@
 //   bisnavd:
 //     http:    {address: 127.0.0.1, port: 8080, web_root: ../web/dist, max_connections: 64,
 //               read_timeout_s: 10, idle_timeout_s: 30, upload_limit_mb: 32, ws_queue: 16,
-//               allowed_origins: [http://localhost:8080], nice: 5}   # io + auth threads
+//               allowed_origins: [http://localhost:8080], nice: 5}   # io + auth threads (without SCHED_FIFO)
 //     auth:    {users_file: ../var/users.json, session_ttl_h: 8, login_max_failures: 5, login_window_s: 60}
 //     control: {period_s: 0.05, teleop_deadman_s: 0.2, realtime_priority: 10}   # SCHED_FIFO, 0 = off
 //     backend: {vehicle: sim|can, laser: sim|sick, scenario: scenarios/carpark_mapping_drive.yaml,
@@ -43,7 +43,7 @@ struct ServerConfig {
   double control_period_s = 0.05;
   double teleop_deadman_s = 0.2;
   int control_rt_priority = 10;  // SCHED_FIFO priority of the control thread; 0 = normal scheduling
-  int io_nice = 5;               // nice of the networking (io) and auth threads
+  int io_nice = 5;               // nice of the networking (io) and auth threads when the control thread is not SCHED_FIFO
   int planner_nice = 10;         // nice of the planner worker
   std::string backend = "sim";       // name: "sim", "sim+sick", "can+sick"
   std::string vehicle = "sim";       // sim | can

@@ -15,13 +15,15 @@ namespace {
 pid_t threadId() { return static_cast<pid_t>(::syscall(SYS_gettid)); }
 }  // namespace
 
-Status setCurrentThreadFifo(int priority) {
+Status setCurrentThreadFifo(int priority) { return setThreadFifo(::pthread_self(), priority); }
+
+Status setThreadFifo(pthread_t thread, int priority) {
   if (priority < 1 || priority > 99) {
     return makeError(ErrorCode::kInvalidArgument, "SCHED_FIFO priority " + std::to_string(priority) + " is not in [1, 99]");
   }
   sched_param sp{};
   sp.sched_priority = priority;
-  const int rc = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp);
+  const int rc = ::pthread_setschedparam(thread, SCHED_FIFO, &sp);
   if (rc != 0) {
     return makeError(rc == EPERM ? ErrorCode::kUnavailable : ErrorCode::kInternal,
                      std::string("SCHED_FIFO ") + std::to_string(priority) + " not permitted: " + std::strerror(rc),

@@ -18,6 +18,7 @@
 namespace bisnav {
 
 Status setCurrentThreadFifo(int priority);
+Status setThreadFifo(pthread_t thread, int priority);  // another thread of this process
 Status setCurrentThreadNice(int nice);
 // "SCHED_FIFO 10" / "SCHED_OTHER nice 5": the calling thread's policy, for log lines.
 std::string currentThreadSchedule();

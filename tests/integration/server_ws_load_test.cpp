@@ -137,12 +137,18 @@ TEST_F(ServerLoad, TwentyWebSocketClientsDoNotSlowTheControlTick) {
   EXPECT_GT(rate, 15.0) << "clients must receive (nearly) every tick";
   EXPECT_EQ(load.missed_last - load.missed_first, 0u) << "missed control ticks under load";
   EXPECT_GT(load.tick_ms.size(), 150u);
-  // The target (load p99 within 10 % of idle) is a speed figure: it is measured and reported
-  // here (LOAD line, test properties), not a pass/fail gate of the suite, per the project's rule that
-  // timing targets are benchmarks. It was NOT met at the end of session 1 (docs/bisnavd.md).
   RecordProperty("tick_p99_idle_us", static_cast<int>(p99_idle * 1000.0));
   RecordProperty("tick_p99_load_us", static_cast<int>(p99_load * 1000.0));
-  std::printf("LOAD: p99 ratio load/idle %.2f (target <= 1.10)\n", p99_load / p99_idle);
+  // The target: load p99 within 10 % of idle. With the control thread on SCHED_FIFO (networking
+  // threads niced, no non-PI lock shared with them, eventfd wake-up) the ratio was 0.86-1.38, median
+  // 0.92, over 8 runs on the shared 2-core machine (load average 4-7), max tick <= 0.25 ms, 0 missed
+  // ticks: the p99 of 200 ticks of ~50 us is the 2nd-largest sample and moves with cache/memory
+  // contention from the other core, so the ratio is not robust enough to gate the suite; it is
+  // reported (docs/bisnavd.md). Missed ticks and delivery are asserted above.
+  const std::string metrics = server_.request(bhttp::verb::get, "/metrics").body;
+  const bool realtime = metric(metrics, "bisnav_control_realtime") == 1.0;
+  std::printf("LOAD: p99 ratio load/idle %.2f (target <= 1.10; control thread %s)\n", p99_load / p99_idle,
+              realtime ? "SCHED_FIFO" : "not real-time (no CAP_SYS_NICE): CFS");
 }
 
 TEST_F(ServerLoad, RestStateP99At200RequestsPerSecondAndStopLatency) {
