@@ -351,7 +351,7 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
           if (!drive(q, dir, target, sigma, len, &c_end)) continue;
           double cost = len * (dir < 0 ? o.reverse_factor : 1.0) * noise(q);
           if (cur.dir != 0 && cur.dir != dir) cost += o.cusp_penalty_m;
-          if (fast) cost += o.sharp_penalty * std::min(len, dk / o.sigma_max);
+          if (fast) cost += o.sharp_penalty;  // the car slows down for it (speed profile)
           const double g = cur.g + cost;
           const std::uint64_t nk = key(q, dir);
           auto it = best.find(nk);
@@ -414,11 +414,14 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
 
 double legCost(const std::vector<FlatPoint>& leg, const CcSearchOptions& o) {
   double c = 0.0;
+  bool in_sharp = false;
   for (std::size_t i = 1; i < leg.size(); ++i) {
     const double ds = leg[i].s - leg[i - 1].s;
     if (leg[i].dir != leg[i - 1].dir) c += o.cusp_penalty_m;
     c += ds * (leg[i].dir < 0 ? o.reverse_factor : 1.0);
-    if (std::abs(leg[i].kappa - leg[i - 1].kappa) > 1.01 * o.sigma_smooth * ds + 1e-12) c += o.sharp_penalty * ds;
+    const bool sharp = std::abs(leg[i].kappa - leg[i - 1].kappa) > 1.01 * o.sigma_smooth * ds + 1e-12;
+    if (sharp && !in_sharp) c += o.sharp_penalty;  // one per transition faster than sigma_smooth
+    in_sharp = sharp;
   }
   return c;
 }

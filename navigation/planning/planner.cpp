@@ -226,6 +226,12 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   so.kappa_max = kmax;
   so.rs_radius = 1.0 / kmax;
   so.allow_reverse = options_.allow_reverse;
+  // A transition at sigma_max is driven at sharpness_speed_mps: it costs about the distance to
+  // brake from cruise speed and to accelerate again.
+  {
+    const double a = options_.a_max > 0 ? options_.a_max : model_->params().limits.a_max;
+    so.sharp_penalty = std::clamp(v_cruise * v_cruise / std::max(a, 0.1), 1.0, 10.0);
+  }
   // Lattice scaled to the car: a primitive 0.4 wheelbase (0.4..1.5 m), cells half a primitive so
   // that successors leave their cell.
   so.primitive_m = std::clamp(0.4 * model_->wheelbase(), 0.4, 1.5);

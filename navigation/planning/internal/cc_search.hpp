@@ -42,7 +42,7 @@ struct CcSearchOptions {
   int kappa_levels = 5;          // odd: -kmax .. 0 .. +kmax
   double reverse_factor = 1.3;   // cost per metre in reverse
   double cusp_penalty_m = 2.0;   // cost of one direction change
-  double sharp_penalty = 5.0;    // extra cost per metre of fast-sharpness transition
+  double sharp_penalty = 3.0;    // m, cost of one transition at sigma_max (the car slows down for it)
   double heuristic_weight = 1.5;
   double rs_radius = 1.0;        // m, radius of the RS heuristic (1 / kappa_max)
   double connect_range_m = 12.0; // m, goal connections tried from nodes within this heuristic distance
