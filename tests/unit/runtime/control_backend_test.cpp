@@ -63,18 +63,22 @@ TEST(ControlBackend, CanOdometryCommandsAndStaleness) {
   EXPECT_NE(be.staleReason().find("no CAN feedback"), std::string::npos) << be.staleReason();
   // 1 m/s straight for ~0.6 s, WHEELS every 20 ms, one sense() per 20 ms.
   bool laser_seen = false;
+  double t_first = -1.0, t_last = 0.0;  // backend time of the first / last sense() (= WHEELS stamps)
   for (int i = 0; i < 30; ++i) {
     fx.feed(1.0, 0.0, static_cast<std::uint8_t>(i));
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     be.sense();
+    if (t_first < 0.0) t_first = be.time();
+    t_last = be.time();
     laser_seen = laser_seen || be.newScan() != nullptr;
   }
   EXPECT_TRUE(laser_seen);
   EXPECT_EQ(be.staleReason(), "");
   EXPECT_NEAR(be.speed(), 1.0, 1e-3);
+  // 1 m/s held between the WHEELS stamps: x = elapsed time (the frames are stamped at reception).
   const double x = be.odometryPose().odom_from_vehicle.x;
-  EXPECT_GT(x, 0.45);  // 29 intervals of ~20 ms (sleep overshoot makes it longer)
-  EXPECT_LT(x, 1.2);
+  EXPECT_NEAR(x, t_last - t_first, 0.03) << "elapsed " << t_last - t_first;
+  EXPECT_GT(x, 0.4);
   EXPECT_NEAR(be.odometryPose().odom_from_vehicle.y, 0.0, 1e-9);
   // A command goes out as a COMMAND frame.
   ASSERT_TRUE(be.act(Command{0.4, 0.05}, 0.05));
