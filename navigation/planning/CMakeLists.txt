@@ -4,7 +4,6 @@ add_library(bisnav_planning
   steering.cpp
   footprint_checker.cpp
   local_planner.cpp
-  reachability.cpp
   rs_search.cpp
   cc_search.cpp
   cc_path.cpp

@@ -39,7 +39,8 @@ inline void stepFlat(FlatConfig& q, int dir, double k0, double k1, double ds) {
 // The search prunes on (x, y, heading) only: curvature and direction stay continuous state of
 // the node that got there first (hybrid A*); the goal tree keeps them in its key.
 constexpr std::uint64_t kSearchKeyMask = (std::uint64_t{1} << 48) - 1;
-constexpr double kSampleStep = 0.01;  // m, output spacing of the reconstructed primitives
+constexpr double kSampleStep = 0.01;       // m, output spacing of the reconstructed primitives
+constexpr double kIntegrationStep = 0.1;  // m
 
 inline double towards(double k, double target, double dk) {
   return k < target ? std::min(target, k + dk) : std::max(target, k - dk);
@@ -61,19 +62,34 @@ struct Node {
 
 }  // namespace
 
-HolonomicHeuristic::HolonomicHeuristic(const DistanceField& field, const Vec2& goal_h, double disc_radius,
-                                       double cell_m) {
+double discRadiusAroundH(const VehicleModel& model, double resolution) {
+  const Vec2 h = model.flatPointBody(0.0);
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (const Vec2& p : model.params().footprint) {
+    xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
+    ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
+  }
+  return std::max(0.0, std::min({h.x() - xmin, xmax - h.x(), h.y() - ymin, ymax - h.y()}) - 1.5 * resolution);
+}
+
+CoarseFree CoarseFree::build(const DistanceField& field, double disc_radius, double cell_m) {
+  CoarseFree out;
   const GridGeometry& f = field.geometry;
   const int ratio = std::max(1, static_cast<int>(std::lround(cell_m / f.resolution)));
-  g_.resolution = f.resolution * ratio;
-  g_.origin = f.origin;
-  g_.width = (f.width + ratio - 1) / ratio;
-  g_.height = (f.height + ratio - 1) / ratio;
-  std::vector<std::uint8_t> free(static_cast<std::size_t>(g_.width) * g_.height, 0);
+  out.g.resolution = f.resolution * ratio;
+  out.g.origin = f.origin;
+  out.g.width = (f.width + ratio - 1) / ratio;
+  out.g.height = (f.height + ratio - 1) / ratio;
+  out.free.assign(static_cast<std::size_t>(out.g.width) * out.g.height, 0);
   // A coarse cell is passable if the disc fits at some fine cell inside it (optimistic: admissible).
   for (int r = 0; r < f.height; ++r)
     for (int c = 0; c < f.width; ++c)
-      if (field.dist[f.index(c, r)] >= disc_radius) free[g_.index(c / ratio, r / ratio)] = 1;
+      if (field.dist[f.index(c, r)] >= disc_radius) out.free[out.g.index(c / ratio, r / ratio)] = 1;
+  return out;
+}
+
+HolonomicHeuristic::HolonomicHeuristic(const CoarseFree& cf, const Vec2& goal_h) : g_(cf.g) {
+  std::vector<std::uint8_t> free = cf.free;
   d_.assign(free.size(), std::numeric_limits<float>::infinity());
   const int gc = g_.col(goal_h.x()), gr = g_.row(goal_h.y());
   if (!g_.contains(gc, gr)) return;
@@ -146,29 +162,19 @@ std::vector<FlatPoint> samplePrimitive(const FlatConfig& q0, int dir, double kap
   return pts;
 }
 
-CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, const FlatConfig& start,
-                        const FlatConfig& goal, const CcSearchOptions& o, std::mt19937_64& rng,
-                        const ConnectFn& connect, const std::function<bool()>& hard_stop) {
+CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, const HolonomicHeuristic& hol,
+                        const FlatConfig& start, const FlatConfig& goal, const CcSearchOptions& o,
+                        std::mt19937_64& rng, const ConnectFn& connect, const std::function<bool()>& hard_stop) {
   CcSearchResult res;
   using Item = std::pair<double, int>;
-  const VehicleModel& model = lp.model();
-  // Disc around H contained in the footprint (for step 1) and the bounding circle (fast clearance).
-  const Vec2 h = model.flatPointBody(0.0);
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (const Vec2& p : model.params().footprint) {
-    xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
-    ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
-  }
-  const double r_in = std::max(0.0, std::min({h.x() - xmin, xmax - h.x(), h.y() - ymin, ymax - h.y()}) -
-                                        1.5 * field.geometry.resolution);
-  const HolonomicHeuristic hol(field, Vec2(goal.x, goal.y), r_in, std::max(field.geometry.resolution, 0.2));
   if (!hol.reachable(Vec2(start.x, start.y))) {
     res.unreachable = true;
     return res;
   }
 
-  // Integration step: body points move <= the check step per step.
-  const double max_step = lp.step() / (1.0 + lp.radius() * o.kappa_max + lp.shiftPerKappa() * o.sigma_max);
+  // Integration step of the primitives (exact on arcs, Simpson on clothoid pieces); the footprint
+  // checks are placed by the sweep's free motion, inside steps where needed, not at step ends.
+  const double max_step = kIntegrationStep;
   auto clearance = [&](const FlatConfig& q) { return lp.clearance(q); };  // certified (local_planner.hpp)
   // Integrates one primitive with its footprint check; false on collision.
   auto drive = [&](FlatConfig& q, int dir, double target, double sigma, double length, double* c_end) {
@@ -270,7 +276,7 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
     const double tree_len = std::clamp(o.primitive_m / 4.0, 0.15, 0.4);  // short: room is scarce at a tight goal
     const double tree_cell = 0.5 * tree_len;
     std::unordered_set<std::uint64_t> seen{keyAt(goal, 0, tree_cell)};
-    const double tk[5] = {-o.kappa_max, -0.5 * o.kappa_max, 0.0, 0.5 * o.kappa_max, o.kappa_max};
+    const double tk[3] = {-o.kappa_max, 0.0, o.kappa_max};
     // Best-first towards the start (cost + straight-line distance to it), so the tree grows out of
     // a slot towards where the search comes from rather than filling the slot.
     auto toStart = [&](const FlatConfig& q) { return std::hypot(q.x - start.x, q.y - start.y); };

@@ -10,7 +10,6 @@
 
 #include "navigation/planning/internal/cc_search.hpp"
 #include "navigation/planning/internal/local_planner.hpp"
-#include "navigation/planning/internal/reachability.hpp"
 #include "navigation/planning/internal/rs_search.hpp"
 #include "navigation/planning/cc_path.hpp"
 #include "navigation/planning/speed_profile.hpp"
@@ -34,7 +33,12 @@ std::string_view planStatusName(PlanStatus s) {
 Planner::Planner(std::shared_ptr<const VehicleModel> model, std::shared_ptr<const DistanceField> field,
                  PlannerOptions options)
     : model_(std::move(model)), field_(std::move(field)), options_(options),
-      checker_(model_, field_, options.safety_margin_m) {}
+      checker_(model_, field_, options.safety_margin_m) {
+  if (model_ && field_ && field_->geometry.cells() > 0 && field_->dist.size() == field_->geometry.cells())
+    coarse_ = std::make_shared<const planning_internal::CoarseFree>(planning_internal::CoarseFree::build(
+        *field_, planning_internal::discRadiusAroundH(*model_, field_->geometry.resolution),
+        std::max(field_->geometry.resolution, 0.2)));
+}
 
 Planner::~Planner() = default;
 
@@ -125,19 +129,11 @@ PlanResult Planner::plan(const PlanRequest& req) const {
     return finish(PlanStatus::kExact, "already at the goal");
   }
   LocalPlanner lp(*model_, checker_, options_);
-  // Necessary condition: a corridor for the disc the footprint contains around H.
-  {
-    const Vec2 h = model_->flatPointBody(0.0);
-    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-    for (const Vec2& p : model_->params().footprint) {
-      xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
-      ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
-    }
-    const double r_in = std::min({h.x() - xmin, xmax - h.x(), h.y() - ymin, ymax - h.y()}) - 1.5 * g.resolution;
-    if (r_in > 0 && !planning_internal::sameFreeComponent(*field_, Vec2(qs.x, qs.y), Vec2(qg.x, qg.y), r_in))
-      return finish(PlanStatus::kNoPath,
-                    fmt("goal unreachable: no free corridor of width %.2f m joins start and goal", 2 * r_in));
-  }
+  // Step 1: the holonomic distance-to-goal of H; no holonomic path = no path at all.
+  const planning_internal::HolonomicHeuristic hol(*coarse_, Vec2(qg.x, qg.y));
+  if (!hol.reachable(Vec2(qs.x, qs.y)))
+    return finish(PlanStatus::kNoPath, fmt("goal unreachable: no free corridor of width %.2f m joins start and goal",
+                                           2 * planning_internal::discRadiusAroundH(*model_, g.resolution)));
 
   // ---- Steps 1-3: holonomic heuristic, flat primitive search, steering-method connections ------
   // Budgeted by expansion / attempt counts (deterministic for a seed); the overall budget and the
@@ -246,7 +242,7 @@ PlanResult Planner::plan(const PlanRequest& req) const {
     sr.legs.push_back(std::move(direct));
     res.stage = "direct";
   } else {
-    sr = planning_internal::ccSearch(lp, *field_, qs, qg, so, rng, connect, hardStop);
+    sr = planning_internal::ccSearch(lp, *field_, hol, qs, qg, so, rng, connect, hardStop);
     if (sr.unreachable)
       return finish(PlanStatus::kNoPath, "goal unreachable: no holonomic path for the car's centre disc joins start and goal");
     res.stage = "cc-search";

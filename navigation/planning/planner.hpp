@@ -48,6 +48,9 @@
 #include "navigation/kinematics/vehicle_model.hpp"
 
 namespace bisnav {
+namespace planning_internal {
+struct CoarseFree;
+}
 
 enum class PlanStatus { kExact, kInvalidStart, kInvalidGoal, kNoPath, kTimeout, kCancelled };
 
@@ -140,6 +143,7 @@ class Planner {
   std::shared_ptr<const DistanceField> field_;
   PlannerOptions options_;
   FootprintChecker checker_;
+  std::shared_ptr<const planning_internal::CoarseFree> coarse_;  // step 1's passability, per map
 };
 
 }  // namespace bisnav

@@ -82,7 +82,8 @@ int runBench(int argc, char** argv) {
   Args a(argc, argv, {"json"}, {"tpcap", "movingai"});
   a.allowOnly({"tpcap", "movingai", "cell", "limit", "vehicle", "runs", "baseline", "json", "budget-ms", "seed", "export-maps"});
   if (a.has("tpcap") == a.has("movingai")) throw UsageError("give exactly one of --tpcap <files...> or --movingai <map> <scen>");
-  if (a.str("baseline", "ompl-rs") != "ompl-rs") throw UsageError("--baseline: only ompl-rs is available");
+  const std::string baseline = a.str("baseline", "ompl-rs");
+  if (baseline != "ompl-rs" && baseline != "none") throw UsageError("--baseline: ompl-rs or none");
   auto model = loadModel(a);
   const int runs = static_cast<int>(a.integer("runs", 1));
   const double budget = a.num("budget-ms", 2000) / 1e3;
@@ -133,7 +134,9 @@ int runBench(int argc, char** argv) {
       rq.goal = c.goal;
       rq.seed = static_cast<std::uint64_t>(a.integer("seed", 1) + r);
       const PlanResult b = planner.plan(rq);
-      const PlanResult base = planReedsSheppBaseline(model, c.field, o, rq);
+      PlanResult base;
+      base.message = "baseline not run (--baseline none)";
+      if (baseline == "ompl-rs") base = planReedsSheppBaseline(model, c.field, o, rq);
       if (b.status == PlanStatus::kExact) { ++solved_b; t_b.push_back(b.time_ms); l_b.push_back(b.length_m); max_jump_b = std::max(max_jump_b, b.max_curvature_jump); }
       if (base.status == PlanStatus::kExact) { ++solved_o; t_o.push_back(base.time_ms); l_o.push_back(base.length_m); max_jump_o = std::max(max_jump_o, base.max_curvature_jump); }
       per.push_back({{"case", c.name}, {"run", r}, {"bisnav", resultJson(b, false)}, {"baseline", resultJson(base, false)}});

@@ -47,7 +47,7 @@ struct CcSearchOptions {
   double rs_radius = 1.0;        // m, radius of the RS heuristic (1 / kappa_max)
   double connect_range_m = 12.0; // m, goal connections tried from nodes within this heuristic distance
   long max_expansions = 60000;
-  int goal_tree_nodes = 300;     // primitives driven away from the goal: extra connection targets
+  int goal_tree_nodes = 150;     // primitives driven away from the goal: extra connection targets
   int goal_tree_tries = 3;       // tree targets tried per goal connection (besides the goal)
   double cost_noise = 0.0;       // relative per-cell cost perturbation (seed != 1: "search again")
   bool allow_reverse = true;
@@ -64,10 +64,22 @@ struct CcSearchResult {
   bool unreachable = false;                // step 1 proved no holonomic path for the disc around H
 };
 
-// Holonomic distance-to-goal of H (step 1) on a coarse grid; +inf where unreachable.
+// Radius of the disc the footprint contains around H (minus 1.5 cells): H must travel through
+// cells where this disc fits.
+double discRadiusAroundH(const VehicleModel& model, double resolution);
+
+// Coarse passability for step 1 (independent of start and goal; built once per map): a coarse
+// cell is free when the disc fits at some fine cell inside it.
+struct CoarseFree {
+  GridGeometry g;
+  std::vector<std::uint8_t> free;
+  static CoarseFree build(const DistanceField& field, double disc_radius, double cell_m);
+};
+
+// Holonomic distance-to-goal of H (step 1, Dijkstra, 8-connected); +inf where unreachable.
 class HolonomicHeuristic {
  public:
-  HolonomicHeuristic(const DistanceField& field, const Vec2& goal_h, double disc_radius, double cell_m);
+  HolonomicHeuristic(const CoarseFree& cf, const Vec2& goal_h);
   double at(const Vec2& p) const;
   bool reachable(const Vec2& p) const { return at(p) < 1e299; }
 
@@ -81,9 +93,9 @@ class HolonomicHeuristic {
 std::vector<FlatPoint> samplePrimitive(const FlatConfig& q, int dir, double kappa_target, double sigma,
                                        double length, double max_step, double out_step);
 
-CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, const FlatConfig& start,
-                        const FlatConfig& goal, const CcSearchOptions& o, std::mt19937_64& rng,
-                        const ConnectFn& connect, const std::function<bool()>& hard_stop);
+CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, const HolonomicHeuristic& hol,
+                        const FlatConfig& start, const FlatConfig& goal, const CcSearchOptions& o,
+                        std::mt19937_64& rng, const ConnectFn& connect, const std::function<bool()>& hard_stop);
 
 // Smoothing: replaces runs of legs by one steering-method connection when it costs less (same cost
 // terms as the search: length, reverse, cusps, fast transitions). At most `attempts` connections.

@@ -23,9 +23,9 @@ struct LocalSegment {
 inline constexpr double kFieldLipschitz = 1.4142135623730951;
 // Sweeps: a pose passes with clearance >= margin; the next check comes after
 // (c - margin) / kFieldLipschitz of body motion (then every pose in between certainly clears the
-// margin), but at least kSweepMinStep (1 cm, five times finer than the 5 cm sampling of the
+// margin), but at least kSweepMinStep (2.5 cm, twice finer than the 5 cm sampling of the
 // issue) so that a path grazing an obstacle costs a bounded number of checks.
-inline constexpr double kSweepMinStep = 0.01;  // m
+inline constexpr double kSweepMinStep = 0.025;  // m
 // Body motion to the next check after a pose of clearance c; negative when the pose collides.
 inline double freeMotion(double c, double margin) {
   if (!(c >= margin)) return -1.0;
