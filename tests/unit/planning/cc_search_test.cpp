@@ -1,0 +1,112 @@
+// The flat-space primitive search's building blocks (navigation/planning/internal/cc_search.hpp):
+// primitives (curvature continuity, sharpness, exact arcs), the holonomic step, leg joining at cusps,
+// and the certified sweep of LocalPlanner.
+#include "navigation/planning/internal/cc_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "navigation/planning/internal/rs_search.hpp"
+#include "tests/unit/planning/test_maps.hpp"
+
+namespace bisnav::planning_internal {
+namespace {
+
+TEST(CcSearch, PrimitiveIsClothoidThenArcWithBoundedSharpness) {
+  const FlatConfig q0{1.0, 2.0, 0.3, -0.2};
+  const double sigma = 2.0, target = 0.5, len = 1.2;
+  const auto pts = samplePrimitive(q0, 1, target, sigma, len, 0.1, 0.01);
+  ASSERT_GE(pts.size(), 100u);
+  EXPECT_DOUBLE_EQ(pts.front().p.x(), 1.0);
+  EXPECT_DOUBLE_EQ(pts.front().kappa, -0.2);
+  EXPECT_NEAR(pts.back().s, len, 1e-12);
+  EXPECT_NEAR(pts.back().kappa, target, 1e-12);  // 0.7 of change at 2 /m^2 takes 0.35 m < 1.2 m
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const double ds = pts[i].s - pts[i - 1].s;
+    EXPECT_GT(ds, 0.0);
+    EXPECT_LE(std::abs(pts[i].kappa - pts[i - 1].kappa), sigma * ds * (1 + 1e-9) + 1e-12) << i;
+    // Heading follows the curvature: tau' = kappa (forward).
+    EXPECT_NEAR(pts[i].tau - pts[i - 1].tau, 0.5 * (pts[i].kappa + pts[i - 1].kappa) * ds, 1e-9) << i;
+    // Unit speed: the chord never exceeds the arc.
+    EXPECT_LE((pts[i].p - pts[i - 1].p).norm(), ds + 1e-12);
+  }
+  // The constant-curvature tail is an exact arc: its end matches the closed form from where the
+  // ramp ended (kappa reaches the target after (target - k0) / sigma).
+  const double s_ramp = (target - q0.kappa) / sigma;
+  std::size_t k = 0;
+  while (pts[k].s < s_ramp + 0.1) ++k;
+  const FlatConfig qa = pts[k].config();
+  const FlatConfig qb = alongWord(qa, {{target, len - pts[k].s, 1}}, len - pts[k].s);
+  EXPECT_NEAR(qb.x, pts.back().p.x(), 1e-9);
+  EXPECT_NEAR(qb.y, pts.back().p.y(), 1e-9);
+}
+
+TEST(CcSearch, ReverseArcRetracesForward) {
+  // An arc driven forward, then the same curvature in reverse from its end, returns to the start
+  // (the goal tree reverses primitives).
+  const auto arc_f = samplePrimitive(FlatConfig{0, 0, 0, 0.6}, 1, 0.6, 1.0, 1.0, 0.1, 0.01);
+  const auto arc_b = samplePrimitive(arc_f.back().config(), -1, 0.6, 1.0, 1.0, 0.1, 0.01);
+  EXPECT_NEAR(arc_b.back().p.x(), 0.0, 1e-9);
+  EXPECT_NEAR(arc_b.back().p.y(), 0.0, 1e-9);
+  EXPECT_NEAR(arc_b.back().tau, 0.0, 1e-9);
+}
+
+TEST(CcSearch, HolonomicHeuristicIsShortestGridPathAndSeesWalls) {
+  OccupancyGrid g = test::freeGrid(20, 10);
+  test::box(g, 9.5, 0, 10.5, 8);  // a wall with a 2 m gap at the top
+  const auto f = test::field(g);
+  const CoarseFree cf = CoarseFree::build(*f, 0.3, 0.2);
+  const HolonomicHeuristic h(cf, Vec2(15, 2));
+  EXPECT_NEAR(h.at(Vec2(15, 2)), 0.0, 0.21);
+  // Around the wall's end (y = 8 + the disc): 2 x octile(5, 6.4) = 16.9 m; the straight line is 10 m.
+  EXPECT_GT(h.at(Vec2(5, 2)), 15.5);
+  EXPECT_LT(h.at(Vec2(5, 2)), 18.5);
+  // A closed wall: unreachable.
+  test::box(g, 9.5, 8, 10.5, 10);
+  const CoarseFree closed = CoarseFree::build(*test::field(g), 0.3, 0.2);
+  EXPECT_FALSE(HolonomicHeuristic(closed, Vec2(15, 2)).reachable(Vec2(5, 2)));
+}
+
+TEST(CcSearch, JoinLegsKeepsCuspsAndUnwrapsHeading) {
+  std::vector<FlatPoint> a(3), b(3);
+  for (int i = 0; i < 3; ++i) {
+    a[i].p = Vec2(0.01 * i, 0);
+    a[i].s = 0.01 * i;
+    a[i].tau = kPi - 0.001;
+    a[i].dir = 1;
+    b[i].p = Vec2(0.02 - 0.01 * i, 0);
+    b[i].s = 0.01 * i;
+    b[i].tau = -kPi - 0.001 + 2 * kPi - 2 * kPi;  // same heading, wrapped the other way
+    b[i].dir = -1;
+  }
+  const auto j = joinLegs({a, b});
+  ASSERT_EQ(j.size(), 6u);  // the joint twice: one sample per direction
+  EXPECT_EQ(j[2].dir, 1);
+  EXPECT_EQ(j[3].dir, -1);
+  EXPECT_DOUBLE_EQ(j[3].s, j[2].s);
+  for (const FlatPoint& p : j) EXPECT_NEAR(p.tau, kPi - 0.001, 1e-12);
+  EXPECT_NEAR(j.back().s, 0.04, 1e-12);
+}
+
+TEST(CcSearch, CertifiedClearanceNeverExceedsExactAndAgreesOnValidity) {
+  OccupancyGrid g = test::freeGrid(12, 8);
+  test::box(g, 5, 3, 6, 5);
+  auto model = VehicleModel::create(cycabDefaults()).value();
+  const auto f = test::field(g);
+  const FootprintChecker chk(model, f, 0.1);
+  PlannerOptions o;
+  o.safety_margin_m = 0.1;
+  const LocalPlanner lp(*model, chk, o);
+  for (double x = 1; x < 11; x += 0.37)
+    for (double y = 1; y < 7; y += 0.29)
+      for (double t = -3; t < 3; t += 0.7) {
+        const FlatConfig q{x, y, t, 0.2};
+        const double c = lp.clearance(q), e = lp.exactClearance(q);
+        EXPECT_LE(c, e + 1e-12);
+        EXPECT_EQ(c >= 0.1, e >= 0.1) << x << " " << y << " " << t;
+      }
+}
+
+}  // namespace
+}  // namespace bisnav::planning_internal
