@@ -129,12 +129,6 @@ PlanResult Planner::plan(const PlanRequest& req) const {
     return finish(PlanStatus::kExact, "already at the goal");
   }
   LocalPlanner lp(*model_, checker_, options_);
-  // Step 1: the holonomic distance-to-goal of H; no holonomic path = no path at all.
-  const planning_internal::HolonomicHeuristic hol(*coarse_, Vec2(qg.x, qg.y));
-  if (!hol.reachable(Vec2(qs.x, qs.y)))
-    return finish(PlanStatus::kNoPath, fmt("goal unreachable: no free corridor of width %.2f m joins start and goal",
-                                           2 * planning_internal::discRadiusAroundH(*model_, g.resolution)));
-
   // ---- Steps 1-3: holonomic heuristic, flat primitive search, steering-method connections ------
   // Budgeted by expansion / attempt counts (deterministic for a seed); the overall budget and the
   // cancel flag are hard stops only (-> TIMEOUT / CANCELLED, never a different path).
@@ -242,6 +236,12 @@ PlanResult Planner::plan(const PlanRequest& req) const {
     sr.legs.push_back(std::move(direct));
     res.stage = "direct";
   } else {
+    // Step 1: the holonomic distance-to-goal of H (after the direct connection, which needs none);
+    // no holonomic path = no path at all.
+    const planning_internal::HolonomicHeuristic hol(*coarse_, Vec2(qg.x, qg.y));
+    if (!hol.reachable(Vec2(qs.x, qs.y)))
+      return finish(PlanStatus::kNoPath, fmt("goal unreachable: no free corridor of width %.2f m joins start and goal",
+                                             2 * planning_internal::discRadiusAroundH(*model_, g.resolution)));
     sr = planning_internal::ccSearch(lp, *field_, hol, qs, qg, so, rng, connect, hardStop);
     if (sr.unreachable)
       return finish(PlanStatus::kNoPath, "goal unreachable: no holonomic path for the car's centre disc joins start and goal");
