@@ -7,6 +7,7 @@ add_library(bisnav_sim STATIC
   odometry.cpp
   trajectory_replay.cpp
   social_force.cpp
+  pedestrians_scripted.cpp
   collision.cpp
   simulation.cpp
 )

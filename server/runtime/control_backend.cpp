@@ -69,6 +69,8 @@ class SimBackend final : public ControlBackend {
   SimBackend(const ServerConfig& cfg, const ScenarioConfig& sc, std::shared_ptr<const VehicleModel> model,
              std::shared_ptr<const sim::World> world, const ManualClock& clock)
       : sim_(std::make_unique<sim::Simulation>(std::move(world), model, sc.sim)) {
+    // The scenario's pedestrians (replays, social crowds, scripted ones; checked by makeControlBackend).
+    (void)addScenarioPedestrians(sc, sim_->world(), sc.sim.seed, sim_.get());
     if (cfg.laser == "sick") sick_ = std::make_unique<SickInput>(cfg, sc.vehicle.vehicle_from_laser, clock);
   }
   std::string name() const override { return sick_ ? "sim+sick" : "sim"; }
@@ -203,6 +205,7 @@ Result<std::unique_ptr<ControlBackend>> makeControlBackend(const ServerConfig& c
                                                            std::shared_ptr<const sim::World> world,
                                                            const ManualClock& sim_clock) {
   if (cfg.vehicle == "sim") {
+    if (auto st = sim::ScriptedPedestrians::validateAgainst(scenario.scripted, *world); !st) return st.error();
     return std::unique_ptr<ControlBackend>(new SimBackend(cfg, scenario, std::move(model), std::move(world), sim_clock));
   }
   if (cfg.vehicle != "can") return makeError(ErrorCode::kInvalidArgument, "backend.vehicle '" + cfg.vehicle + "' is not sim|can");

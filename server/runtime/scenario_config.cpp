@@ -1,6 +1,7 @@
 #include "server/runtime/scenario_config.hpp"
 
 #include <filesystem>
+#include <memory>
 
 #include "server/runtime/vehicle_config.hpp"
 #include "server/runtime/world_config.hpp"
@@ -79,7 +80,7 @@ ScenarioConfig parse(const YamlView& doc, const std::string& path) {
   if (auto a = s.optional("actuators")) parseActuators(*a, &c.sim.actuators);
 
   if (auto peds = s.optional("pedestrians")) {
-    peds->rejectUnknown({"replay", "social"});
+    peds->rejectUnknown({"replay", "social", "scripted"});
     if (auto rs = peds->optional("replay")) {
       for (const auto& r : rs->items()) {
         r.rejectUnknown({"format", "file", "seconds_per_frame", "fps", "offset", "rotation_deg", "time_offset",
@@ -125,6 +126,30 @@ ScenarioConfig parse(const YamlView& doc, const std::string& path) {
       }
     }
   }
+  if (auto sp = s.optional("pedestrians"); sp && sp->has("scripted")) {
+    for (const auto& g : sp->list("scripted")) {
+      g.rejectUnknown({"start", "waypoints", "speed", "radius", "trigger"});
+      sim::ScriptedPedestrianConfig pc;
+      pc.start = xy(g, "start");
+      pc.trigger_within = -1.0;  // no trigger block: walks from t = 0
+      for (const auto& w : g.list("waypoints")) {
+        const auto n = w.items();
+        if (n.size() != 2 && n.size() != 3) g.fail("waypoints", "each waypoint must be [x, y] or [x, y, wait_s]");
+        const double wait = n.size() == 3 ? n[2].asNumber() : 0.0;
+        if (!(wait >= 0.0 && wait <= 3600.0)) g.fail("waypoints", "wait_s must be in [0, 3600]");
+        pc.waypoints.push_back({Vec2(n[0].asNumber(), n[1].asNumber()), wait});
+      }
+      pc.speed = g.number("speed", 1.3, 0.1, 3.0);
+      pc.radius = g.number("radius", 0.25, 0.05, 2.0);
+      if (auto tr = g.optional("trigger")) {
+        tr->rejectUnknown({"point", "within", "not_before"});
+        pc.trigger_point = tr->has("point") ? xy(*tr, "point") : (pc.waypoints.empty() ? pc.start : pc.waypoints[0].p);
+        pc.trigger_within = tr->number("within", 5.0, -1.0, 1000.0);
+        pc.not_before = tr->number("not_before", 0.0, 0.0, 1e6);
+      }
+      c.scripted.push_back(std::move(pc));
+    }
+  }
   const YamlView d = s.child("driver");
   c.driver_type = d.string("type");
   c.driver = d;
@@ -141,6 +166,27 @@ std::string resolvePath(const std::string& dir, const std::string& p) {
 
 Result<ScenarioConfig> loadScenarioFile(const std::string& path) {
   return toResult([&] { return parse(YamlView::loadFile(path), path); });
+}
+
+Status addScenarioPedestrians(const ScenarioConfig& sc, const sim::World& world, std::uint64_t seed,
+                              sim::Simulation* simulation) {
+  // The scenario runner's stream mixing (splitmix-style), so crowd k sees the seed it always had.
+  const auto mix = [](std::uint64_t s, std::uint64_t stream) {
+    std::uint64_t z = s * 0x9E3779B97F4A7C15ull + 0xD1B54A32D192ED03ull * (stream + 7);
+    z = (z ^ (z >> 31)) * 0xBF58476D1CE4E5B9ull;
+    return z ^ (z >> 29);
+  };
+  for (std::size_t k = 0; k < sc.replays.size(); ++k)
+    simulation->addPedestrians(std::make_unique<sim::ReplayCrowd>(sc.replays[k].trajectories, sc.replays[k].placement,
+                                                                  10000000 * static_cast<int>(k + 1)));
+  for (std::size_t k = 0; k < sc.social.size(); ++k)
+    simulation->addPedestrians(std::make_unique<sim::SocialForceCrowd>(sc.social[k], world, mix(seed, 100 + k)));
+  if (!sc.scripted.empty()) {
+    if (auto st = sim::ScriptedPedestrians::validateAgainst(sc.scripted, world); !st)
+      return makeError(ErrorCode::kInvalidArgument, sc.file + ": pedestrians.scripted: " + st.error().message);
+    simulation->addPedestrians(std::make_unique<sim::ScriptedPedestrians>(sc.scripted, 900000000));
+  }
+  return okStatus();
 }
 
 }  // namespace bisnav

@@ -24,12 +24,17 @@
 //       social:
 //         - {count: 50, region: [xmin, ymin, xmax, ymax], speed: 1.3, speed_sigma: 0.2,
 //            aggressive_fraction: 0.3, radius: 0.25}
+//       scripted:                     # drivers/sim/pedestrians_scripted.hpp
+//         - {start: [x, y], waypoints: [[x, y, wait_s], [x, y]], speed: 1.3, radius: 0.25,
+//            trigger: {point: [x, y], within: 5, not_before: 0}}   # point defaults to waypoint 0;
+//            # no trigger block: walks from t = 0; within: -1 = time only
 //     driver: {type: manual, ...}     # see scenario_driver.hpp / manual_driver.hpp
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "drivers/sim/pedestrians_scripted.hpp"
 #include "drivers/sim/simulation.hpp"
 #include "drivers/sim/social_force.hpp"
 #include "drivers/sim/trajectory_replay.hpp"
@@ -60,11 +65,18 @@ struct ScenarioConfig {
   bool stop_on_collision = false;
   std::vector<ReplaySourceConfig> replays;
   std::vector<sim::SocialForceConfig> social;
+  std::vector<sim::ScriptedPedestrianConfig> scripted;
   std::string driver_type;
   std::optional<YamlView> driver;  // the `driver:` block
 };
 
 Result<ScenarioConfig> loadScenarioFile(const std::string& path);
+// Adds the scenario's pedestrians to a simulation: replays (ids 10^7 (k+1) + track), social crowds
+// (ids 10^5 (k+1) + i, crowd k seeded from (seed, 100 + k)), then the scripted ones (ids 9 * 10^8 + i).
+// Used by the scenario runner and by bisnavd's simulated backend, so both see the same pedestrians.
+// Error (naming the scenario file) when a scripted pedestrian's leg crosses a static obstacle.
+Status addScenarioPedestrians(const ScenarioConfig& scenario, const sim::World& world, std::uint64_t seed,
+                              sim::Simulation* simulation);
 // Resolve p against dir (absolute paths unchanged).
 std::string resolvePath(const std::string& dir, const std::string& p);
 

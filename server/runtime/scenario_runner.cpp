@@ -110,11 +110,7 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
   sim::SimulationConfig simcfg = sc.sim;
   simcfg.seed = seed;
   sim::Simulation simulation(world, model, simcfg);
-  for (std::size_t k = 0; k < sc.replays.size(); ++k)
-    simulation.addPedestrians(std::make_unique<sim::ReplayCrowd>(sc.replays[k].trajectories, sc.replays[k].placement,
-                                                                 10000000 * static_cast<int>(k + 1)));
-  for (std::size_t k = 0; k < sc.social.size(); ++k)
-    simulation.addPedestrians(std::make_unique<sim::SocialForceCrowd>(sc.social[k], *world, mix(seed, 100 + k)));
+  if (auto st = addScenarioPedestrians(sc, *world, seed, &simulation); !st) return st.error();
 
   if (!sc.driver) return makeError(ErrorCode::kInvalidArgument, sc.file + ": scenario has no driver block");
   const DriverContext ctx{*sc.driver, model, *world, sc.sim.initial, sc.control_period, mix(seed, 1), sc.dir};

@@ -4,3 +4,4 @@ bisnav_add_test(sim_vehicle_odometry_test SOURCES vehicle_odometry_test.cpp LIBS
 bisnav_add_test(sim_replay_test SOURCES replay_test.cpp LIBS bisnav_sim)
 bisnav_add_test(sim_social_collision_test SOURCES social_collision_test.cpp LIBS bisnav_sim)
 bisnav_add_test(sim_config_test SOURCES config_test.cpp LIBS bisnav_scenario)
+bisnav_add_test(sim_scripted_pedestrians_test SOURCES scripted_pedestrians_test.cpp LIBS bisnav_sim)
