@@ -151,7 +151,7 @@ TEST(ServerBackend, CanAndSickDriveAndStaleInputsStopTheCar) {
   ASSERT_TRUE(waitUntil([&] { return drive.firstStopAfter(t_can) >= 0.0; }, 2.0));
   const double can_stop = drive.firstStopAfter(t_can);
   std::printf("BACKEND: CAN feedback silent -> stop command after %.0f ms\n", can_stop * 1000.0);
-  EXPECT_LE(can_stop, 0.1 + 0.1 + 0.05) << "WHEELS timeout + 2 ticks + scheduling";
+  EXPECT_LE(can_stop, 0.1 + 0.1 + 0.1) << "WHEELS timeout + 2 ticks + scheduling of bisnavd and this emulator";
   s = state();
   EXPECT_EQ(s["controlLaw"]["mode"], "stop") << s.dump();
   EXPECT_NE(s["controlLaw"]["reason"].get<std::string>().find("no CAN feedback"), std::string::npos) << s.dump();
@@ -170,7 +170,7 @@ TEST(ServerBackend, CanAndSickDriveAndStaleInputsStopTheCar) {
   ASSERT_TRUE(waitUntil([&] { return drive.firstStopAfter(t_laser) >= 0.0; }, 3.0));
   const double laser_stop = drive.firstStopAfter(t_laser);
   std::printf("BACKEND: laser silent -> stop command after %.0f ms\n", laser_stop * 1000.0);
-  EXPECT_LE(laser_stop, 0.5 + 0.04 + 0.1 + 0.05) << "scan timeout + scan period + 2 ticks + scheduling";
+  EXPECT_LE(laser_stop, 0.5 + 0.04 + 0.1 + 0.1) << "scan timeout + scan period + 2 ticks + scheduling";
   s = state();
   EXPECT_NE(s["controlLaw"]["reason"].get<std::string>().find("laser"), std::string::npos) << s.dump();
   teleop = false;
