@@ -40,8 +40,9 @@ double FootprintChecker::clearance(const Pose2& pose) const {
   if (!field_ || field_->geometry.cells() == 0) return -radius_;
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) return -radius_;
   double c = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < centres_.size(); ++i) {
-    const Vec2 p = pose * centres_[i];
+  const double co = std::cos(pose.theta), si = std::sin(pose.theta);  // once, not per disc
+  for (const Vec2& d : centres_) {
+    const Vec2 p(pose.x + co * d.x() - si * d.y(), pose.y + si * d.x() + co * d.y());
     c = std::min(c, field_->at(p) - radius_);
   }
   return c;

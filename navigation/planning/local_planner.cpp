@@ -61,7 +61,11 @@ double LocalPlanner::clearance(const FlatConfig& q) const {
   const Pose2 pose = poseOf(q);
   const DistanceField& f = checker_.field();
   double lb = 1e300;
-  for (std::size_t i = 0; i < circles_.size(); ++i) lb = std::min(lb, f.at(pose * circles_[i]) - circle_r_[i]);
+  const double co = std::cos(pose.theta), si = std::sin(pose.theta);
+  for (std::size_t i = 0; i < circles_.size(); ++i) {
+    const Vec2& d = circles_[i];
+    lb = std::min(lb, f.at(Vec2(pose.x + co * d.x() - si * d.y(), pose.y + si * d.x() + co * d.y())) - circle_r_[i]);
+  }
   if (lb >= margin_ && std::isfinite(lb)) return lb;
   return checker_.clearance(pose);
 }
