@@ -14,6 +14,16 @@ const goalA = { x: Number(process.env.BISNAV_E2E_GOAL_X ?? 30), y: Number(proces
 const kOp = { username: 'e2e-operator', password: 'e2e-operator-pass-1', role: 'operator' };
 const kViewer = { username: 'e2e-viewer', password: 'e2e-viewer-pass-1', role: 'viewer' };
 const kMapName = `e2e-map-${process.pid}`;
+// The interference of config/scenarios/e2e_carpark_crowd.yaml (pedestrians.scripted): a group
+// waiting in an empty parking slot at x = 27.9 lines up across lane 1 when the car's footprint comes
+// within 5 m of (27.9, 9.5), but not before simulated time kArmT. The mapping drive passes there
+// earlier (forward to R.x >= kMapFarX, then in reverse back to R.x <= kMapEndX), so the map is known
+// far enough past the group, and the first mission drives forward through it after kArmT.
+const kPedTrigger = { x: 27.9, y: 9.5, within: 5.0 };
+const kArmT = 120; // s, the scenario's trigger.not_before
+const kMapFarX = 33; // m, R.x where the mapping drive turns back (reverse)
+const kMapEndX = 16; // m, R.x where it ends
+const kMissionGoals = [{ x: 39, y: 9.5, theta: 0 }, { x: 38.5, y: 9.5, theta: 0 }, { x: 38, y: 9.5, theta: 0 }, { x: 37, y: 9.7, theta: 0 }];
 
 const results = new Map();
 let op; // { page, close, errors }
@@ -160,15 +170,32 @@ step('drive with the joystick by touch (dead-man)', ['start mapping'], async () 
   assert.ok(held.driving === true || Math.abs(held.velocity?.vx ?? 0) > 0.05, 'driving while held');
   // A gentle weave (left, right, left) so that the laser sweeps the lane: beams along the lane
   // axis have no return within range and leave the axis unmapped otherwise.
-  const segments = [[0, 2000], [-0.3, 2500], [0.3, 5000], [-0.3, 2500], [0, 1500]];
+  // A weave (stopped early if the car already reached kMapFarX - 8 m), then straight on until R
+  // passes kMapFarX, then straight back in reverse until R is behind kMapEndX: the drive ends at a
+  // known place and the lane is mapped well past the scenario's pedestrians.
+  const last = () => mappedPoses[mappedPoses.length - 1];
+  const segments = [[0, 1500], [-0.3, 2000], [0.3, 4000], [-0.3, 2000]];
   for (const [jx, ms] of segments) {
     await finger.move(cx + jx * r, cy - r * 0.6);
     const t0 = Date.now();
-    while (Date.now() - t0 < ms) {
+    while (Date.now() - t0 < ms && last().x < kMapFarX - 8) {
       mappedPoses.push((await opApi.state()).agvPosition);
       await page.waitForTimeout(150);
     }
   }
+  async function driveUntil(jy, done, what) {
+    await finger.move(cx, cy - r * jy);
+    const t0 = Date.now();
+    while (!done(last())) {
+      assert.ok(Date.now() - t0 < 40000, `${what} within 40 s (at ${JSON.stringify(last())})`);
+      mappedPoses.push((await opApi.state()).agvPosition);
+      await page.waitForTimeout(100);
+    }
+  }
+  await driveUntil(0.6, (p) => p.x >= kMapFarX, `the car to reach x = ${kMapFarX}`);
+  await driveUntil(0.05, (p) => true, 'slowing');
+  await opApi.waitState((st) => Math.abs(st.velocity?.vx ?? 0) < 0.1, 8000, 'the car to slow down before reversing');
+  await driveUntil(-0.5, (p) => p.x <= kMapEndX, `the car to reverse to x = ${kMapEndX}`);
   await shot(page, 'joystick-weave');
   await finger.lift();
   await opApi.waitState((s) => Math.abs(s.velocity?.vx ?? 0) < 0.05, 3000, 'the car to stop after the finger lifts');
@@ -278,8 +305,12 @@ step('tap a goal and drag its heading', ['save the map'], async () => {
 let firstPathId = null;
 step('plan', ['tap a goal and drag its heading'], async () => {
   const { page } = op;
-  // From the end of the track back towards its start: a path the car can follow in the mapped lane.
-  await planOneOf(page, trackGoals([0.35, 0.25, 0.5, 0.15]), 'plan');
+  // Forward through the place where the scenario's group crosses, to a goal ~11 m past it. The
+  // group must still be waiting in its slot: the mapping drive has to be over before kArmT.
+  const t = await page.evaluate(() => window.bisnav.store.state.telemetry?.t ?? null);
+  console.log(`# mission planned at t = ${t?.toFixed(1)} s (the scenario's pedestrians may start at t = ${kArmT} s)`);
+  assert.ok(t !== null && t < kArmT - 5, `the mapping drive was over before the scenario's pedestrians are armed (t = ${t}, armed at ${kArmT} s)`);
+  await planOneOf(page, kMissionGoals, 'plan');
   const info = await page.getByTestId('path-info').textContent();
   assert.match(info, /Path [\d.]+ m · [\d.]+ s · \d+ cusps?/);
   const cur = await opApi.call('GET', '/missions/current');
@@ -291,10 +322,17 @@ step('plan', ['tap a goal and drag its heading'], async () => {
 step('search again', ['plan'], async () => {
   const { page } = op;
   await tap(page, 'search-again');
-  await waitUiState(page, 'pathProposed', 60000);
-  await page.waitForFunction(() => window.bisnav.store.state.proposal !== null, null, { timeout: 5000 });
-  const cur = await opApi.call('GET', '/missions/current');
-  assert.notEqual(cur.json.path?.pathId, firstPathId, 'a new path id after search again');
+  // The state may still read "pathProposed" from the first plan: wait for a proposal with a new id.
+  const t0 = Date.now();
+  let cur;
+  for (;;) {
+    cur = await opApi.call('GET', '/missions/current');
+    if (cur.json.mission?.state === 'pathProposed' && cur.json.path?.pathId && cur.json.path.pathId !== firstPathId) break;
+    assert.ok(Date.now() - t0 < 60000, `a new path id after search again within 60 s (${JSON.stringify({ state: cur.json.mission?.state, pathId: cur.json.path?.pathId })})`);
+    await page.waitForTimeout(100);
+  }
+  await waitUiState(page, 'pathProposed', 10000);
+  await page.waitForFunction((id) => window.bisnav.store.state.proposal?.pathId === id, cur.json.path.pathId, { timeout: 10000 });
   await shot(page, 'searched-again');
 });
 
@@ -306,6 +344,7 @@ step('validate', ['search again'], async () => {
 });
 
 const modesSeen = new Set();
+const switchReasons = new Set();
 step('start with confirmation', ['validate'], async () => {
   const { page } = op;
   await tap(page, 'start');
@@ -313,29 +352,57 @@ step('start with confirmation', ['validate'], async () => {
   await shot(page, 'start-confirm');
   assert.deepEqual(await layoutProblems(page, ['confirm-yes', 'confirm-no']), []);
   assert.equal((await opApi.state()).mission.state, 'validated', 'nothing starts before the confirmation');
+  // The scenario's group only reacts to the car after kArmT (so that the mapping drive did not set it
+  // off): a condition on the server's clock (telemetry t), not a fixed sleep.
+  await page.waitForFunction((a) => (window.bisnav.store.state.telemetry?.t ?? 0) >= a, kArmT + 1, { timeout: 120000, polling: 250 });
   await tap(page, 'confirm-yes');
   await waitUiState(page, ['executing', 'replanning', 'arrived'], 10000);
-  await page.evaluate(() => {
+  // Every mode the indicator shows (data-mode) with the reason text next to it, as the UI renders
+  // them, and when (page clock) a pedestrian the UI received first left the slot for the lane.
+  await page.evaluate((z) => {
     window.__modes = [];
+    window.__pedInLaneAt = null;
     const el = document.querySelector('[data-testid="mode-indicator"]');
-    const rec = () => window.__modes.push(el.dataset.mode);
+    let last = null; // the observer also fires when the same value is set again: keep changes only
+    const rec = () => {
+      if (el.dataset.mode === last) return;
+      last = el.dataset.mode;
+      window.__modes.push({ mode: last, reason: document.getElementById('mode-reason')?.textContent ?? '', at: performance.now() });
+    };
     rec();
     new MutationObserver(rec).observe(el, { attributes: true, attributeFilter: ['data-mode'] });
-  });
+    const poll = setInterval(() => {
+      const peds = window.bisnav.store.state.telemetry?.pedestrians ?? [];
+      if (peds.some((p) => Math.abs(p.x - z.x) < 0.8 && p.y > 6.5 && p.y < 12.6)) {
+        window.__pedInLaneAt = performance.now();
+        clearInterval(poll);
+      }
+    }, 50);
+  }, kPedTrigger);
   await shot(page, 'executing');
 });
 
 /**
- * Polls until done(state) or the control loop has held the car in "stop" for stuckS seconds
- * while the mission still executes (then fails with the server's reason instead of timing out).
+ * Polls until done(state), or fails early with the server's view when the control loop has held the car
+ * in "stop" for stuckS seconds, or the car has stood still for stillS seconds, while the mission executes.
  */
-async function watchExecution(page, done, timeoutMs, what, stuckS = 20) {
+async function watchExecution(page, done, timeoutMs, what, stuckS = 20, stillS = 45) {
   const t0 = Date.now();
   let stopSince = null;
+  let stillSince = null;
   for (;;) {
     const st = await opApi.state();
     if (await done(st)) return st;
     const law = st.controlLaw ?? {};
+    // Standing still in any law while the mission executes (e.g. stuck short of the arrival tolerance).
+    if (Math.abs(st.velocity?.vx ?? 0) < 0.02 && ['executing', 'replanning'].includes(st.mission.state)) {
+      stillSince ??= Date.now();
+      if (Date.now() - stillSince > stillS * 1000) {
+        throw new Error(`${what}: the car has stood still for ${stillS} s while the mission is ${st.mission.state} (controlLaw ${JSON.stringify(law)}, pose ${JSON.stringify(st.agvPosition)}, goal ${JSON.stringify(st.mission.goal)})`);
+      }
+    } else {
+      stillSince = null;
+    }
     if (law.mode === 'stop' && ['executing', 'replanning'].includes(st.mission.state)) {
       stopSince ??= Date.now();
       if (Date.now() - stopSince > stuckS * 1000) {
@@ -349,21 +416,53 @@ async function watchExecution(page, done, timeoutMs, what, stuckS = 20) {
   }
 }
 
-step('mode indicator changes when pedestrians interfere', ['start with confirmation'], async (t) => {
+/** Pixels of the timeline band (canvas) drawn in the TTB / frozen / flat colours (docs/ui.md). */
+async function timelinePixels(page) {
+  return page.evaluate(() => {
+    const c = document.querySelector('[data-testid="timeline"]');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    const want = { ttb: [0xf9, 0xa8, 0x25], frozen: [0xc6, 0x28, 0x28], flat: [0x2e, 0x7d, 0x32] };
+    const n = { ttb: 0, frozen: 0, flat: 0 };
+    for (let i = 0; i < d.length; i += 4) {
+      for (const [k, [r, g, b]] of Object.entries(want)) {
+        if (Math.abs(d[i] - r) < 6 && Math.abs(d[i + 1] - g) < 6 && Math.abs(d[i + 2] - b) < 6) n[k]++;
+      }
+    }
+    return n;
+  });
+}
+
+step('mode indicator changes when pedestrians interfere', ['start with confirmation'], async () => {
   const { page } = op;
+  // The scenario's group walks out of its parking slot and lines up across the lane in front of the
+  // car: the car brakes (avoidance), the nominal point runs on and the selector leaves the flat law.
+  // Wanted: a switch to TTB / frozen nominal shown by the indicator AFTER the group entered the lane.
+  const events = [];
+  let pedAt = null;
+  const interfered = () => pedAt !== null && events.some((e) => (e.mode === 'ttb' || e.mode === 'frozen') && e.at >= pedAt);
   await watchExecution(page, async (st) => {
-    for (const m of await page.evaluate(() => window.__modes)) modesSeen.add(m);
-    return modesSeen.has('ttb') || modesSeen.has('frozen') || st.mission.state === 'arrived';
-  }, 180000, 'mode change');
+    const got = await page.evaluate(() => ({ ev: window.__modes.splice(0), ped: window.__pedInLaneAt }));
+    events.push(...got.ev);
+    pedAt = got.ped;
+    return interfered() || st.mission.state === 'arrived';
+  }, 150000, 'mode change');
+  for (const e of events) modesSeen.add(e.mode);
+  const after = events.filter((e) => pedAt !== null && e.at >= pedAt);
+  for (const e of after) if (e.mode === 'ttb' || e.mode === 'frozen') switchReasons.add(`${e.mode}: ${e.reason}`);
+  await page.waitForTimeout(300); // one more telemetry frame on the band before the screenshot
   await shot(page, 'mode-change');
-  assert.ok(modesSeen.has('flat'), `the indicator showed the flat law during execution (${[...modesSeen].join(', ')})`);
-  if (!modesSeen.has('ttb') && !modesSeen.has('frozen')) {
-    // Known gap (docs/ui.md): in these short real-time missions the crowd seldom pushes the car out
-    // of the flat law's domain (time control absorbs slow-downs), so a TTB/frozen switch is not
-    // guaranteed. Reported as TODO, not as a pass.
-    t.todo(`no TTB/frozen switch happened in this run (modes seen: ${[...modesSeen].join(', ')})`);
-  }
-}, 200000);
+  const fmt = (l) => l.map((e) => `${e.mode}${e.reason ? ` (${e.reason})` : ''}`).join(' -> ');
+  console.log(`# modes shown: ${fmt(events)}; the group entered the lane: ${pedAt !== null}; after that: ${fmt(after) || 'none'}`);
+  assert.ok(modesSeen.has('flat'), `the indicator showed the flat law during execution (${fmt(events)})`);
+  assert.ok(pedAt !== null, 'the scenario\'s pedestrians walked into the lane (seen in the UI\'s telemetry)');
+  assert.ok(interfered(), `the indicator switched to TTB / frozen nominal after the pedestrians entered the lane (modes: ${fmt(events)})`);
+  // The reason of the switch is shown next to the mode, in words.
+  assert.ok([...switchReasons].some((r) => /:\s*\S/.test(r)), `a reason is shown with the switch (${[...switchReasons].join(' | ')})`);
+  // The timeline band (canvas) has a non-flat segment next to the flat one.
+  const px = await timelinePixels(page);
+  assert.ok(px.ttb + px.frozen > 0, `the timeline band shows a TTB / frozen segment (pixels ${JSON.stringify(px)})`);
+  assert.ok(px.flat > 0, `the timeline band shows the flat segment (pixels ${JSON.stringify(px)})`);
+}, 170000);
 
 step('arrive', ['start with confirmation'], async () => {
   const { page } = op;
@@ -378,6 +477,12 @@ step('arrive', ['start with confirmation'], async () => {
 step('STOP during execution stops the car (checked through GET /api/v1/state)', ['save the map'], async () => {
   const { page } = op;
   let st = await opApi.state();
+  if (['executing', 'replanning'].includes(st.mission.state) && Math.abs(st.velocity?.vx ?? 0) < 0.05) {
+    // A mission that did not arrive and holds the car still (see "arrive"): cancel it, start anew.
+    const c = await opApi.call('POST', '/missions/current/cancel', {});
+    assert.equal(c.status, 200, `cancel the unfinished mission: HTTP ${c.status}`);
+    st = await opApi.waitState((x) => !['executing', 'replanning'].includes(x.mission.state), 5000, 'the mission to be cancelled');
+  }
   if (!['executing', 'replanning'].includes(st.mission.state)) {
     // Previous mission arrived (or never started): drive back towards the start and stop half-way.
     if (['pathProposed', 'validated', 'paused', 'goalSet', 'planning'].includes(st.mission.state)) {
