@@ -19,14 +19,15 @@ struct RunStats {
   std::size_t mapped = 0, wrong = 0;
 };
 
-RunStats run(LandmarkSlam& slam, const std::vector<Vec2>& lms, const std::vector<test::SyntheticStep>& steps) {
+RunStats run(LandmarkSlam& slam, const std::vector<Vec2>& lms, const std::vector<test::SyntheticStep>& steps,
+             const OdometryNoise& noise = OdometryNoise{0.03, 0.015, 0.02, 1e-4, 1e-5}) {
   RunStats r;
   const Pose2 start = steps.front().truth;
   slam.reset(start);
   std::map<int, int> truth_of;  // map id -> true id
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const auto& s = steps[k];
-    if (k > 0) slam.predict(s.odom_delta, odometryCovariance(s.odom_delta, OdometryNoise{0.03, 0.015, 0.02, 1e-4, 1e-5}));
+    if (k > 0) slam.predict(s.odom_delta, odometryCovariance(s.odom_delta, noise));
     const SlamUpdateInfo u = slam.update(s.obs);
     for (std::size_t i = 0; i < s.obs.size(); ++i) {
       if (u.assigned[i] < 0) continue;
@@ -115,6 +116,72 @@ TEST(Gpf, TechNotesScenarioEightLandmarks) {
   EXPECT_EQ(wrong, 0);
   EXPECT_LT(err_max, 0.10);
   EXPECT_LT(th_max, 0.015);
+}
+
+// Regression (carpark_slam_mapping diverged): a loop whose landmarks are only near the corners, so
+// the car drives long stretches with 0-3 reflectors in view (1-2 most of the time). Two laps:
+// re-entering a corner must associate with
+// the landmarks mapped on the first lap (no duplicates, no wrong match) and the pose must stay
+// within the car-park targets' order of magnitude.
+TEST(Slam, SparseCornerLoopConvergesWithoutDuplicates) {
+  const double w = 40, h = 24, r = 4;
+  std::vector<Vec2> lms;
+  for (const Vec2& c : {Vec2(0, 0), Vec2(w, 0), Vec2(w, h), Vec2(0, h)}) {
+    const Vec2 in = (Vec2(w / 2, h / 2) - c).normalized();
+    const Vec2 base = c - 2.5 * in, tx(in.x() > 0 ? 5 : -5, 0), ty(0, in.y() > 0 ? 5 : -5);
+    lms.push_back(base);
+    lms.push_back(base + tx);
+    lms.push_back(base + ty);
+  }
+  lms.emplace_back(w / 2, -3);  // one on the first side: a single landmark in view for a while
+  const auto steps = test::rectangleDrive(lms, w, h, r, 2, 0.14, 15.0, 0.01, 0.0, 5);
+  for (const SlamFilterType type : {SlamFilterType::kGpf, SlamFilterType::kEkf}) {
+    auto slam = makeLandmarkSlam(type);
+    const RunStats st = run(*slam, lms, steps, OdometryNoise{});
+    SCOPED_TRACE(slam->name());
+    EXPECT_EQ(st.wrong, 0u);
+    EXPECT_EQ(st.mapped, lms.size());  // every landmark once: loop closures were associated
+    EXPECT_LT(st.pos_err_max, 0.25);
+    EXPECT_LT(st.heading_err_max, rad(2.0));
+    EXPECT_LT(st.map_rms, 0.20);  // the GPF keeps the first lap's exploration drift (0.13 m measured)
+  }
+}
+
+// Two reflectors in view and a poor pose prior that admits the swapped assignment as well: the
+// 2-clique is ambiguous (no orientation test exists for two points), so the filter must not move
+// the pose onto the swapped solution; it keeps the odometry prediction.
+TEST(Gpf, TwoLandmarksAmbiguousSwapDoesNotMoveThePose) {
+  LandmarkMap map;
+  map.landmarks.push_back({0, Vec2(10, 1.0), Eigen::Matrix2d::Identity() * 1e-4, 10});
+  map.landmarks.push_back({1, Vec2(10, -1.0), Eigen::Matrix2d::Identity() * 1e-4, 10});
+  for (const SlamFilterType type : {SlamFilterType::kGpf, SlamFilterType::kEkf}) {
+    auto slam = makeLandmarkSlam(type);
+    slam->reset({});
+    slam->loadMap(map);
+    slam->setMode(SlamMode::kLocalisation);
+    // Predicted pose is right but very uncertain in heading (pi rotation about the midpoint of the
+    // two landmarks would swap them and is inside the gate).
+    Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+    P.diagonal() << 4.0, 4.0, 4.0;
+    slam->setPose(Pose2{0.0, 0.0, 0.0}, P);
+    const Pose2 truth{0.2, 0.1, 0.0};
+    std::vector<LandmarkObservation> obs;
+    for (const auto& l : map.landmarks) obs.push_back({truth.inverse() * l.p, Eigen::Matrix2d::Identity() * 1e-4, -1});
+    const SlamUpdateInfo u = slam->update(obs);
+    SCOPED_TRACE(slam->name());
+    const Pose2 p = slam->pose();
+    if (u.matched > 0) {
+      for (std::size_t i = 0; i < obs.size(); ++i) {
+        if (u.assigned[i] >= 0) {
+          EXPECT_EQ(u.assigned[i], static_cast<int>(i));
+        }
+      }
+      EXPECT_LT((p.translation() - truth.translation()).norm(), 0.05);
+    } else {
+      EXPECT_LT(p.translation().norm(), 1e-9);  // unchanged: trust the prediction
+    }
+    EXPECT_LT(std::abs(angleDiff(p.theta, 0.0)), 0.1);  // never the swapped (pi) solution
+  }
 }
 
 TEST(Slam, LocalisationModeFreezesMapAndRelocalises) {
