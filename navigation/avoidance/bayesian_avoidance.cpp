@@ -117,6 +117,40 @@ AvoidanceResult BayesianAvoidance::fuse(double vd, double phid, std::span<const 
     if (ib > 0 && ib + 1 < np)
       best.phi += dp * vertex(density(gridV(ia), best.phi - dp), best_val, density(gridV(ia), best.phi + dp));
   }
+  if (opt_.polish) {
+    // Fixed point of grad p = 0 for a mixture of axis-aligned Gaussians, started at the grid argmax:
+    //   x <- sum_i r_i(x) mu_i / s_i^2  /  sum_i r_i(x) / s_i^2   per axis, r_i = the i-th component at x.
+    // Accepted only while it stays within one grid cell of the argmax and does not lower the density,
+    // so it cannot jump to another mode; when every component has the same mean (free space) the
+    // result is exactly the desired command instead of its nearest grid node.
+    const double dv = (opt_.v_max - opt_.v_min) / (nv - 1), dp = 2.0 * opt_.phi_max / (np - 1);
+    const double v0 = best.v, p0 = best.phi;
+    double v = v0, p = p0, dens = density(v, p);
+    for (int it = 0; it < 8; ++it) {
+      double nv_num = 0.0, nv_den = 0.0, np_num = 0.0, np_den = 0.0;
+      for (const auto& g : last_) {
+        const double r = gauss(v, g.mu_v, g.sigma_v) * gauss(p, g.mu_phi, g.sigma_phi);
+        const double lv = r / (g.sigma_v * g.sigma_v), lp = r / (g.sigma_phi * g.sigma_phi);
+        nv_num += lv * g.mu_v;
+        nv_den += lv;
+        np_num += lp * g.mu_phi;
+        np_den += lp;
+      }
+      if (!(nv_den > 0.0) || !(np_den > 0.0)) break;
+      const double vn = std::clamp(nv_num / nv_den, v0 - dv, v0 + dv);
+      const double pn = std::clamp(np_num / np_den, p0 - dp, p0 + dp);
+      const double dn = density(vn, pn);
+      if (dn < dens) break;
+      const bool moved = std::fabs(vn - v) > 1e-9 || std::fabs(pn - p) > 1e-9;
+      v = vn;
+      p = pn;
+      dens = dn;
+      if (!moved) break;
+    }
+    best.v = std::clamp(v, opt_.v_min, opt_.v_max);
+    best.phi = std::clamp(p, -opt_.phi_max, opt_.phi_max);
+    best.density = dens;
+  }
   double wmax = -1.0;
   for (int i = 0; i < n; ++i) {
     const double w = gv_[static_cast<std::size_t>(i) * static_cast<std::size_t>(nv) + static_cast<std::size_t>(ia)] *

@@ -38,6 +38,8 @@ struct AvoidanceOptions {
   int display_phi = 17;
   FusionKind fusion = FusionKind::kMixture;
   bool refine = false;                   // mixture: parabolic sub-cell refinement of the argmax (|shift| <= 1/2 cell)
+  bool polish = false;                   // mixture: fixed-point ascent to the continuous mode within 1 cell of the
+                                         // grid argmax (free space gives exactly (Vd, Phid)); the runner uses it
   SectorModelParams model;
 };
 

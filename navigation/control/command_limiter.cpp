@@ -42,12 +42,24 @@ LimitedCommand CommandLimiter::apply(const Command& desired, double dt) {
   const double a_lim = braking ? table_.a_brake_max : table_.a_max;
   const double j_lim = braking ? table_.j_brake_max : table_.j_max;
   const double mag = std::fabs(e);
+  // A command sequence that already respects the limits passes unchanged: the speed step this tick
+  // needs |a| <= a_lim and |a - a_prev| <= j_lim dt. (The landing ramp below is for step targets, e.g.
+  // an avoidance stop; applied to a smooth ramp it made the output lag the input by ~0.06 m/s at
+  // 0.4 m/s^2, which desynchronised the flat law's compensator every tick.)
+  // The input's own acceleration (a_in) must also be reachable from a_need next tick, otherwise landing on
+  // a step target at a_need would need a jerk of a_need / dt right after.
+  const double a_need = e / dt;
+  const double a_in = have_input_ ? (target - v_in_) / dt : 0.0;
+  const bool feasible = std::fabs(a_need) <= a_lim && std::fabs(a_need - a_) <= j_lim * dt + 1e-12 &&
+                        std::fabs(a_in - a_need) <= j_lim * dt + 1e-12;
+  v_in_ = target;
+  have_input_ = true;
   // Largest a from which a ramp-down at j_lim in steps of dt still lands on the target:
   // a^2/(2 j) + a dt/2 = |e|  ->  a = (sqrt(j^2 dt^2 + 8 j |e|) - j dt) / 2, planned with 0.8 j so that
   // the last (partial) step of the ramp stays within j as well.
   const double jp = 0.8 * j_lim;
   const double a_ramp = 0.5 * (std::sqrt(jp * jp * dt * dt + 8.0 * jp * mag) - jp * dt);
-  double a_target = std::min({mag / dt, a_lim, a_ramp});
+  double a_target = feasible ? mag / dt : std::min({mag / dt, a_lim, a_ramp});
   if (a_target < mag / dt) out.flags |= braking ? kLimitBrake : kLimitAccel;
   a_target = std::copysign(a_target, e);
   const double step = j_lim * dt;

@@ -6,6 +6,8 @@
 // much higher jerk bound so that it is never slow), |phi| above
 // phi_max, or a steering change faster than phi_rate_max. A non-finite input is a broken invariant:
 // the output is the stop command (braking at a_brake_max), never an abort.
+// A desired speed reachable this tick within those bounds (|dv/dt| <= a, |d2v/dt2| <= j) is passed
+// through exactly; only beyond them does the limiter shape a jerk-limited approach to the target.
 //
 // Units: m/s, m/s^2, m/s^3, rad, rad/s; v is the speed of F. Value type, no allocation, not thread-safe.
 #include <cstdint>
@@ -54,7 +56,7 @@ class CommandLimiter {
   explicit CommandLimiter(const CommandLimitTable& table = kCycabCommandLimits) : table_(table) {}
 
   // Reset the limiter's memory to the vehicle's current measured speed and steering.
-  void reset(double v, double phi) { v_ = v; phi_ = phi; a_ = 0.0; }
+  void reset(double v, double phi) { v_ = v; phi_ = phi; a_ = 0.0; have_input_ = false; }
   // Limit `desired` for a tick of dt seconds (dt <= 0 holds the previous output).
   LimitedCommand apply(const Command& desired, double dt);
 
@@ -64,6 +66,8 @@ class CommandLimiter {
  private:
   const CommandLimitTable table_;
   double v_ = 0.0, a_ = 0.0, phi_ = 0.0;
+  double v_in_ = 0.0;        // the previous (bounded) input speed, for the input's own acceleration
+  bool have_input_ = false;
 };
 
 }  // namespace bisnav

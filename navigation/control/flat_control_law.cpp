@@ -58,13 +58,29 @@ FlatLawOutput FlatControlLaw::update(const VehicleState& m, const FlatReference&
   out.command.phi = phi_cmd_;
   v_ += a * dt;
   a_ += out.j * dt;
+  // Anti-windup on the measured speed (the longitudinal twin of max_phi_lead): when the car is held back
+  // (avoidance, limiter, actuator lag) the compensator may lead the measured v_H by at most max_v_lead,
+  // and its acceleration does not push further out.
+  const double vm = model_->flatSpeedFromFront(m.v, m.phi, 0.0);
+  if (!(opt_.max_v_lead > 0.0)) return out;
+  if (v_ > vm + opt_.max_v_lead) {
+    v_ = vm + opt_.max_v_lead;
+    a_ = std::min(a_, 0.0);
+  } else if (v_ < vm - opt_.max_v_lead) {
+    v_ = vm - opt_.max_v_lead;
+    a_ = std::max(a_, 0.0);
+  }
   return out;
 }
 
-void FlatControlLaw::notifyApplied(const Command& applied, const Command& proposed) {
+void FlatControlLaw::notifyApplied(const Command& applied, const Command& proposed, double applied_accel) {
   if (std::fabs(applied.v - proposed.v) > 0.02) {
-    v_ = model_->flatSpeedFromFront(applied.v, applied.phi, 0.0);
-    a_ = 0.0;  // restart the acceleration from rest at the applied speed
+    // Continue from the applied speed AND its acceleration: restarting from a = 0 threw away the
+    // compensator's acceleration every time the command was shaped, so the car fell behind a
+    // speeding-up reference until it left the validity domain.
+    const double ratio = model_->flatSpeedFromFront(1.0, applied.phi, 0.0);
+    v_ = ratio * applied.v;
+    a_ = ratio * applied_accel;
   }
   if (std::fabs(applied.phi - proposed.phi) > 0.01) phi_cmd_ = applied.phi;
 }

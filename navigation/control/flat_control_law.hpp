@@ -37,6 +37,8 @@ struct FlatLawOptions {
   double v_min = 0.05;       // m/s, |v_H| below which sigma = 0 (cusp handling)
   double v_regular = 0.25;   // m/s, below it sigma = num v^2 / v_regular^4 instead of num / v^2
   double max_phi_lead = 0.15;// rad, |phi_cmd - phi_measured| bound (servo lag anti-windup)
+  double max_v_lead = 0.0;   // m/s, |v_H - measured v_H| bound (speed anti-windup); 0 = off (the plain
+                             // §2.6 law); the mission runner uses 0.3
 };
 
 // The flat reference at one instant (derivatives of H* w.r.t. time).
@@ -69,9 +71,14 @@ class FlatControlLaw {
   // Evaluate the law at the measured state and advance the compensator by dt (s).
   FlatLawOutput update(const VehicleState& measured, const FlatReference& ref, double dt);
 
-  // When the applied command differs from the law's (avoidance slowed the car, the limiter clamped),
-  // re-synchronise the compensator speed with what was applied so that no error integrates up.
-  void notifyApplied(const Command& applied, const Command& proposed);
+  // Re-synchronise the compensator with an applied command that differs from the law's (v by > 2 cm/s,
+  // phi by > 0.01 rad). NOT called by the mission runner any more: after a proportional perturbation
+  // (the avoidance scales V by ~0.95 and shifts Phi) the next proposal starts from the perturbed value
+  // and is perturbed again, so the compensator collapsed geometrically (flat law leaving its domain at
+  // every slow-down / turn near obstacles). The runner relies on the measured-state anti-windup
+  // (max_v_lead, max_phi_lead) and the selector instead.
+  // applied_accel: dv_F/dt of the applied command this tick (the limiter's), m/s^2.
+  void notifyApplied(const Command& applied, const Command& proposed, double applied_accel = 0.0);
 
   double compensatorSpeed() const { return v_; }
   double compensatorAccel() const { return a_; }

@@ -35,9 +35,10 @@ struct AutoConfig {
   double speed = 1.5;
   bool slam = true;
   SlamFilterType filter = SlamFilterType::kGpf;
-  bool prediction = true, avoidance = true;
+  bool prediction = true, avoidance = true, static_relief = true;
   double budget_s = 5.0, safety_margin = 0.15, replan_latency_s = 0.5;
   int attempts = 3;
+  double kappa_margin = 0.98;  // the planner default; lower = steering authority left for the feedback
   double flat_pos = 1.0, flat_head = rad(15.0);
 };
 
@@ -126,6 +127,41 @@ class AutonomousDriver final : public ScenarioDriver {
       line["est"] = {std::round(t.pose.x * 1e4) / 1e4, std::round(t.pose.y * 1e4) / 1e4,
                      std::round(t.pose.theta * 1e5) / 1e5};
       line["tau"] = std::round(t.tau * 1e3) / 1e3;
+      auto r4 = [](double x) { return std::round(x * 1e4) / 1e4; };
+      // Execution diagnostics: H*(tau), H of the estimate, errors (dx, dy, dtheta), the commands of
+      // the law / after the avoidance / after the limiter, the limiter flags and the nearest sector.
+      line["nominal"] = {r4(t.nominal.x()), r4(t.nominal.y())};
+      line["flat"] = {r4(t.flat_point.x()), r4(t.flat_point.y())};
+      line["err"] = {r4(t.errors.dx), r4(t.errors.dy), r4(t.errors.dtheta)};
+      line["desired"] = {r4(t.desired.v), r4(t.desired.phi)};
+      line["avoided"] = {r4(t.avoided.v), r4(t.avoided.phi)};
+      line["applied"] = {r4(t.applied.v), r4(t.applied.phi)};
+      line["limiter"] = t.limiter_flags;
+      double dmin = 1e9;
+      for (int i = 0; i < t.sector_count; ++i) dmin = std::min(dmin, t.sectors[static_cast<std::size_t>(i)]);
+      line["sector_min"] = r4(dmin);
+      line["mapped"] = {t.mapped_returns, t.scan_returns};
+      nlohmann::json se = nlohmann::json::array(), sr = nlohmann::json::array();
+      for (int i = 0; i < t.sector_count; ++i) {
+        se.push_back(std::round(t.sectors[static_cast<std::size_t>(i)] * 100) / 100);
+        sr.push_back(std::round(t.sectors_raw[static_cast<std::size_t>(i)] * 100) / 100);
+      }
+      line["sectors"] = se;
+      line["sectors_raw"] = sr;
+      line["tracks"] = t.moving_tracks;
+      line["tick_us"] = std::round(t.tick_us);
+      if (t.trajectory_id != 0 && t.trajectory_id != logged_trajectory_) {
+        // The whole plan once per trajectory (t, y, dy, ddy, dddy, v, phi, kappa, dir), for analysis.
+        logged_trajectory_ = t.trajectory_id;
+        for (const auto& tr : trajectories_) {
+          if (tr->id != t.trajectory_id) continue;
+          nlohmann::json rows = nlohmann::json::array();
+          for (const auto& s : tr->samples)
+            rows.push_back({s.t, s.y.x(), s.y.y(), s.dy.x(), s.dy.y(), s.ddy.x(), s.ddy.y(), s.dddy.x(), s.dddy.y(),
+                            s.state.v, s.state.phi, s.kappa, s.direction, s.state.x, s.state.y, s.state.theta});
+          line["trajectory"] = {{"id", tr->id}, {"samples", rows}};
+        }
+      }
       if (t.replan != ReplanReason::kNone) line["replan"] = std::string(replanReasonName(t.replan));
     }
   }
@@ -134,6 +170,7 @@ class AutonomousDriver final : public ScenarioDriver {
     m["map"] = map_info_;
     m["localiser"] = cfg_.slam ? (slam_ ? slam_->name() : "slam") : "odometry";
     m["prediction"] = cfg_.prediction;
+    m["static_relief"] = cfg_.static_relief;
     m["plan"] = plan_info_;
     m["replans_failed"] = replans_failed_;
     m["end_phase"] = phaseName();
@@ -202,6 +239,10 @@ class AutonomousDriver final : public ScenarioDriver {
     po.j_max = 0.5 * lim.j_max;
     po.a_lat_max = 0.5 * lim.a_lat_max;
     po.phi_rate_max = 0.8 * lim.phi_rate_max;
+    // Steering authority for the feedback (planner.kappa_margin): at the default 0.98 of kappa_max the
+    // flat law saturates phi_max around the cusp of exec_static; 0.85 was tried and gave a different,
+    // more winding car-park route (worse tracking), so the default stays.
+    po.kappa_margin = cfg_.kappa_margin;
     return po;
   }
 
@@ -262,6 +303,7 @@ class AutonomousDriver final : public ScenarioDriver {
     runner_ = std::make_unique<MissionRunner>(model_, std::move(loc), opt, clock_,
                                               [this](const ReplanRequest& r) { pending_ = r; });
     runner_->setPrediction(cfg_.prediction);
+    if (cfg_.static_relief) runner_->setStaticMap(field_);  // the mapping run's map, never the replan overlays
     trajectories_.push_back(traj);
     runner_->offerTrajectory(std::move(traj));
     exec_t0_ = in.t;
@@ -362,6 +404,7 @@ class AutonomousDriver final : public ScenarioDriver {
   std::shared_ptr<const Trajectory> ready_;
   double ready_t_ = 0.0, exec_t0_ = 0.0;
   int arrived_ticks_ = 0;
+  mutable std::uint64_t logged_trajectory_ = 0;  // addTickLog: the last trajectory written to the log
   std::size_t replans_failed_ = 0;
   ExecMetrics metrics_;
 };
@@ -374,7 +417,7 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
   auto parsed = toResult([&]() -> bool {
     const YamlView& b = ctx.config;
     b.rejectUnknown({"type", "map", "map_from", "mapping", "goal", "goal_tolerance", "speed", "localiser", "filter",
-                     "prediction", "avoidance", "planner", "selector"});
+                     "prediction", "avoidance", "static_relief", "planner", "selector"});
     const int sources = (b.has("map") ? 1 : 0) + (b.has("map_from") ? 1 : 0) + (b.has("mapping") ? 1 : 0);
     if (sources != 1) b.fail("map", "give exactly one map source: map (saved file), map_from (mapping scenario) or mapping (phase)");
     if (b.has("map")) cfg.map_file = resolvePath(ctx.scenario_dir, b.string("map"));
@@ -393,8 +436,10 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
     cfg.filter = b.oneOf("filter", "gpf", {"gpf", "ekf"}) == "ekf" ? SlamFilterType::kEkf : SlamFilterType::kGpf;
     cfg.prediction = b.boolean("prediction", true);
     cfg.avoidance = b.boolean("avoidance", true);
+    cfg.static_relief = b.boolean("static_relief", true);
     if (auto p = b.optional("planner")) {
-      p->rejectUnknown({"budget_s", "safety_margin", "attempts", "replan_latency_s"});
+      p->rejectUnknown({"budget_s", "safety_margin", "attempts", "replan_latency_s", "kappa_margin"});
+      cfg.kappa_margin = p->number("kappa_margin", 0.98, 0.3, 0.98);
       cfg.budget_s = p->number("budget_s", 5.0, 0.05, 120.0);
       cfg.safety_margin = p->number("safety_margin", 0.15, 0.0, 2.0);
       cfg.attempts = p->integer("attempts", 3, 1, 20);

@@ -45,6 +45,7 @@ void ExecMetrics::add(double t, double dt, const VehicleState& truth, const Tick
   t_end_ = t;
   if (tel.arrived && t_arrived_ < 0.0) t_arrived_ = t;
   tick_us_.push_back(tel.tick_us);
+  tick_cpu_us_.push_back(tel.tick_cpu_us);
   loc_us_.push_back(localiser_us);
   const Vec2 p(truth.x, truth.y);
   {
@@ -123,6 +124,7 @@ void ExecMetrics::write(nlohmann::json& m, std::uint64_t replans, bool reached) 
                          {"within_limits", as_a_up_ <= lt.a_max * 1.05 && as_j_up_ <= lt.j_max * 1.05 &&
                                                as_a_brake_ <= lt.a_brake_max * 1.05 && as_j_brake_ <= lt.j_brake_max * 1.05}};
   m["tick_us"] = percentiles(tick_us_);
+  m["tick_cpu_us"] = percentiles(tick_cpu_us_);
   m["localiser_us"] = percentiles(loc_us_);
   m["localisation"] = {{"pos_err_max_m", loc_max_},
                        {"pos_err_rms_m", loc_n_ ? std::sqrt(loc_ss_ / static_cast<double>(loc_n_)) : 0.0}};

@@ -10,7 +10,8 @@
 //     (vehicle a_max / j_max vs the limiter's a_brake_max / j_brake_max).
 //   after_slowdown: the same maxima restricted to the ticks after the first avoidance slow-down
 //     (avoided.v < 0.8 desired.v - 0.05), i.e. the catch-up the time control must keep smooth.
-//   tick_us / localiser_us: wall time (not deterministic), p50 / p99 / max.
+//   tick_us / localiser_us: wall time (not deterministic), p50 / p99 / max; tick_cpu_us: the control
+//     thread's CPU time in the tick (excludes preemption by other processes on a loaded machine).
 // Not thread-safe (the driver's thread).
 #include <array>
 #include <cstdint>
@@ -30,6 +31,7 @@ class ExecMetrics {
   explicit ExecMetrics(const VehicleLimits& limits) : limits_(limits) {}
   void reserve(std::size_t ticks) {
     tick_us_.reserve(ticks);
+    tick_cpu_us_.reserve(ticks);
     loc_us_.reserve(ticks);
   }
   // t: time since the start of the execution; truth: true state this tick; traj: the trajectory the
@@ -57,7 +59,7 @@ class ExecMetrics {
   double as_a_up_ = 0.0, as_a_brake_ = 0.0, as_j_up_ = 0.0, as_j_brake_ = 0.0;
   double loc_ss_ = 0.0, loc_max_ = 0.0;
   std::size_t loc_n_ = 0;
-  std::vector<double> tick_us_, loc_us_;
+  std::vector<double> tick_us_, tick_cpu_us_, loc_us_;
 };
 
 }  // namespace bisnav

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <utility>
 
 #include "navigation/core/angle.hpp"
@@ -12,6 +13,13 @@ namespace {
 
 double steadyNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// CPU time of the calling thread (s): separates the tick's own cost from preemption on a loaded machine.
+double threadCpuNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // The avoidance grid spans the vehicle's command range with the verified resolution (tech-notes §3:
@@ -25,6 +33,9 @@ AvoidanceOptions avoidanceFor(AvoidanceOptions o, const CommandLimitTable& t, co
   o.phi_max = t.phi_max;
   o.grid_v = static_cast<int>(std::lround((o.v_max - o.v_min) / 0.0125)) + 1;
   o.grid_phi = static_cast<int>(std::lround(2.0 * o.phi_max / 0.005)) + 1;
+  // The grid argmax quantises the law's command to 0.0125 m/s / 0.005 rad even in free space (a
+  // 0.0025 rad steering dither on the flat law); polish to the continuous mode.
+  o.polish = true;
   return o;
 }
 
@@ -71,6 +82,9 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
   sectors_.count = std::clamp(opt_.sectors.sectors, 1, SectorDistances::kMaxSectors);
   std::fill(sectors_.d.begin(), sectors_.d.end(), opt_.sectors.max_distance);
   sectors_raw_ = sectors_;
+  sectors_relieved_ = sectors_;
+  unmapped_scan_.ranges.reserve(4096);  // the scan copy for the tracker (static relief): no allocation per tick
+  unmapped_scan_.intensities.reserve(4096);
   want_distribution_.store(opt_.publish_distribution);
 }
 
@@ -96,6 +110,7 @@ Command MissionRunner::stopCommand(StopReason r, double dt) {
 
 Command MissionRunner::tick(double dt, const OdometrySample& odo, const OdometryPose& odo_pose, const LaserScan* scan) {
   const double t0 = steadyNow();
+  const double c0 = threadCpuNow();
   const double now = clock_.now();
   tel_.tick = ++tick_count_;
   tel_.t = now;
@@ -134,15 +149,31 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   if (scan) {
     last_scan_t_ = scan->stamp;
     computeSectorDistances(*scan, opt_.sectors, sectors_raw_);
-    tracker_.update(*scan, pose);
-    sectors_ = sectors_raw_;
-    prediction_ = tracker_.shortenSectors(sectors_, opt_.sectors, pose, scan->vehicle_from_laser);
+    if (static_map_) {
+      relief_stats_ = computeRelievedSectorDistances(*scan, opt_.sectors, pose, *static_map_, opt_.static_relief, sectors_relieved_);
+      removeMappedReturns(*scan, pose, *static_map_, opt_.static_relief, unmapped_scan_);
+      tracker_.update(unmapped_scan_, pose);
+    } else {
+      tracker_.update(*scan, pose);
+      sectors_relieved_ = sectors_raw_;
+    }
+    vehicle_from_laser_ = scan->vehicle_from_laser;
   }
-  tel_.sector_count = sectors_.count;
-  std::copy(sectors_.d.begin(), sectors_.d.end(), tel_.sectors.begin());
+  // The avoidance input is chosen after the selector (step 6): relieved sectors only while the car is on
+  // its plan (flat mode), the raw ones once it has left it (TTB / frozen: dodging, or off the path the
+  // planner cleared); then the moving-obstacle prediction.
+  auto effectiveSectors = [&](ControlMode mode) {
+    sectors_ = mode == ControlMode::kFlat ? sectors_relieved_ : sectors_raw_;
+    prediction_ = tracker_.shortenSectors(sectors_, opt_.sectors, pose, vehicle_from_laser_);
+    tel_.sector_count = sectors_.count;
+    std::copy(sectors_.d.begin(), sectors_.d.end(), tel_.sectors.begin());
+    tel_.moving_tracks = prediction_.moving_tracks;
+    tel_.min_ttc_s = prediction_.min_ttc_s;
+  };
+  effectiveSectors(ControlMode::kTtb);  // raw until the selector has run (stop paths)
   std::copy(sectors_raw_.d.begin(), sectors_raw_.d.end(), tel_.sectors_raw.begin());
-  tel_.moving_tracks = prediction_.moving_tracks;
-  tel_.min_ttc_s = prediction_.min_ttc_s;
+  tel_.scan_returns = relief_stats_.returns;
+  tel_.mapped_returns = relief_stats_.mapped;
 
   Command out;
   auto finish = [&](Command c) {
@@ -150,6 +181,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     tel_.arrived = arrived_;
     tel_.trajectory_id = trajectory_ ? trajectory_->id : 0;
     tel_.tick_us = (steadyNow() - t0) * 1e6;
+    tel_.tick_cpu_us = (threadCpuNow() - c0) * 1e6;
     {
       std::lock_guard<std::mutex> lock(tel_mutex_);
       published_ = tel_;
@@ -177,6 +209,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   }
   // 6. Selector and law.
   const SelectorOutput sel = selector_.update(*model_, *trajectory_, est, dt);
+  effectiveSectors(sel.mode);
   if (sel.reinit_flat) law_.reset(est);
   Command desired;
   if (sel.mode == ControlMode::kFlat) {
@@ -200,7 +233,8 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   // 8. Limiter.
   const LimitedCommand lc = limiter_.apply(avoided, dt);
   out = lc.command;
-  if (sel.mode == ControlMode::kFlat) law_.notifyApplied(out, desired);
+  // No compensator re-sync to the applied command (see FlatControlLaw::notifyApplied): the law's own
+  // anti-windup bounds its lead over the measured state, and a large deviation hands over to the TTB.
   // 9. Replanning triggers.
   const bool at_end = sel.tau >= trajectory_->duration() - 1e-9;
   const ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end}, dt);

@@ -14,6 +14,9 @@
 // flat law from the measured state, so the switch-over is smooth (the limiter bounds the rest).
 // Telemetry: an immutable fixed-size snapshot per tick (latestTelemetry() returns a copy).
 //
+// Avoidance input: raw sector ranges, or with setStaticMap() and while in flat mode (the car on the
+// plan the planner cleared) the returns the static map explains relieved (static_relief.hpp); the
+// tracker sees only unmapped returns; then the moving-obstacle prediction shortens the sectors.
 // Memory: every buffer is allocated in the constructor and start(); tick() does NOT allocate (checked
 // by tests/unit/control/mission_runner_alloc_test.cpp with a counting global operator new) as long as
 // the Localiser does not (OdometryLocaliser does not; a SLAM localiser allocates per scan - see
@@ -27,6 +30,7 @@
 #include <mutex>
 
 #include "navigation/avoidance/bayesian_avoidance.hpp"
+#include "navigation/avoidance/static_relief.hpp"
 #include "navigation/control/command_limiter.hpp"
 #include "navigation/control/control_law_selector.hpp"
 #include "navigation/control/flat_control_law.hpp"
@@ -78,10 +82,15 @@ struct MissionRunnerOptions {
   bool use_avoidance = true;
   bool publish_distribution = false;   // fill TickTelemetry::distribution every tick
   SectorOptions sectors;
+  StaticReliefOptions static_relief;   // used once setStaticMap() gave a map
   AvoidanceOptions avoidance;
   TrackerOptions tracker;
   SelectorOptions selector;
-  FlatLawOptions flat_law;
+  FlatLawOptions flat_law = [] {
+    FlatLawOptions o;
+    o.max_v_lead = 0.3;  // speed anti-windup on (the runner no longer re-syncs the compensator)
+    return o;
+  }();
   TtbOptions ttb;
   ReplanOptions replan;
   CommandLimitTable limits;
@@ -118,6 +127,7 @@ struct TickTelemetry {
   int sector_count = 0;
   std::array<double, kMaxSectors> sectors{};          // m, effective (after prediction)
   std::array<double, kMaxSectors> sectors_raw{};      // m, from the scan
+  int scan_returns = 0, mapped_returns = 0;           // of the last scan (static relief)
   int moving_tracks = 0;
   double min_ttc_s = 1e9;
   bool has_distribution = false;
@@ -128,7 +138,8 @@ struct TickTelemetry {
   std::uint64_t replans = 0;
   std::uint64_t trajectory_id = 0;
   bool arrived = false;
-  double tick_us = 0.0;                   // duration of this tick (Clock)
+  double tick_us = 0.0;                   // wall duration of this tick (steady clock)
+  double tick_cpu_us = 0.0;               // CPU time of the calling thread in this tick (load-independent)
 };
 
 class MissionRunner {
@@ -146,6 +157,9 @@ class MissionRunner {
   bool arrived() const { return arrived_; }
   void requestDistribution(bool on) { want_distribution_.store(on, std::memory_order_relaxed); }
   void setPrediction(bool on) { tracker_.setPredict(on); }
+  // The static map the plans are made on (navigation/avoidance/static_relief.hpp): returns it explains
+  // enter the avoidance relieved. nullptr (default) = every return raw. Control thread, before ticking.
+  void setStaticMap(std::shared_ptr<const DistanceField> field) { static_map_ = std::move(field); }
   const MissionRunnerOptions& options() const { return opt_; }
   std::uint64_t replans() const { return replans_; }
   bool replanPending() const { return replan_pending_; }
@@ -178,8 +192,13 @@ class MissionRunner {
   TickTelemetry published_;                         // guarded by tel_mutex_
   TickTelemetry tel_;
 
+  std::shared_ptr<const DistanceField> static_map_;
+  StaticReliefStats relief_stats_;
+  LaserScan unmapped_scan_;           // the scan without the returns the static map explains (tracker input)
   SectorDistances sectors_;
   SectorDistances sectors_raw_;
+  SectorDistances sectors_relieved_;
+  Pose2 vehicle_from_laser_;
   PredictionSummary prediction_;
   double last_scan_t_ = -1e9;
   bool first_tick_ = true;

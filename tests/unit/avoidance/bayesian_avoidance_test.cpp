@@ -148,5 +148,20 @@ TEST(BayesianAvoidance, RefinementStaysWithinHalfACellAndRecoversTheFreeCommand)
   EXPECT_LE(std::fabs(a.phi - b.phi), 0.005 / 2 + 1e-12);
 }
 
+TEST(BayesianAvoidance, PolishGivesTheExactFreeCommandAndKeepsTheTable) {
+  AvoidanceOptions o;
+  o.polish = true;
+  BayesianAvoidance polished(o);
+  std::array<double, 8> d = free8();
+  const auto r = polished.fuse(1.2345, 0.0123, d);
+  EXPECT_NEAR(r.v, 1.2345, 1e-9);  // the grid alone gives the nearest node (0.0125 m/s, 0.005 rad steps)
+  EXPECT_NEAR(r.phi, 0.0123, 1e-9);
+  for (const auto& v : kVectors) {
+    const auto m = polished.fuse(1.5, 0.0, v.d);
+    EXPECT_NEAR(m.v, v.mix_v, 2 * kTolV) << v.name;  // within one cell of the grid argmax, itself +-1 cell
+    EXPECT_NEAR(m.phi, v.mix_phi, 2 * kTolPhi) << v.name;
+  }
+}
+
 }  // namespace
 }  // namespace bisnav

@@ -135,6 +135,20 @@ TEST(FlatControlLaw, ResetTakesTheMeasuredSpeed) {
   EXPECT_EQ(law.compensatorAccel(), 0.0);
 }
 
+TEST(FlatControlLaw, NotifyAppliedKeepsTheAppliedAcceleration) {
+  auto m = test::model();
+  FlatControlLaw law(m);
+  VehicleState s;
+  s.v = 0.5;
+  law.reset(s, 0.5, 0.4);
+  law.notifyApplied({0.55, 0.0}, {0.50, 0.0}, 0.3);  // shaped: resync to the applied speed AND accel
+  EXPECT_NEAR(law.compensatorSpeed(), 0.55, 1e-12);
+  EXPECT_NEAR(law.compensatorAccel(), 0.3, 1e-12);
+  law.notifyApplied({0.555, 0.0}, {0.55, 0.0}, 0.0);  // within 2 cm/s: the compensator is kept
+  EXPECT_NEAR(law.compensatorSpeed(), 0.55, 1e-12);
+  EXPECT_NEAR(law.compensatorAccel(), 0.3, 1e-12);
+}
+
 TEST(TrajectoryReference, InterpolatesAndClamps) {
   auto m = test::model();
   const auto tr = test::sampleTrajectory(*m, test::straight(1.0), 5.0, 0.05);

@@ -94,6 +94,25 @@ TEST(CommandLimiter, TableFromVehicleLimits) {
   static_assert(kCycabCommandLimits.v_max == 2.0);
 }
 
+TEST(CommandLimiter, ACommandWithinTheLimitsPassesUnchanged) {
+  // A smooth speed-up (jerk 1 m/s^3 to 0.4 m/s^2, the planner's half limits) must not lag: the flat
+  // law's compensator is re-synchronised whenever the applied speed differs from its command.
+  CommandLimiter lim;
+  const double dt = 0.05;
+  double v = 0.0, a = 0.0;
+  for (int n = 0; n < 60; ++n) {  // v stays below 1.5 (a ramp of 0.4 m/s^2 throughout)
+    a = std::min(0.4, a + 1.0 * dt);
+    v = std::min(1.5, v + a * dt);
+    const auto out = lim.apply({v, 0.1 * std::sin(0.05 * n)}, dt);
+    EXPECT_DOUBLE_EQ(out.command.v, v) << n;
+    EXPECT_EQ(out.flags & (kLimitAccel | kLimitJerk | kLimitBrake), 0) << n;
+  }
+  // A step beyond the limits is still shaped.
+  const auto out = lim.apply({0.0, 0.0}, dt);
+  EXPECT_GT(out.command.v, 0.9);
+  EXPECT_NE(out.flags & (kLimitBrake | kLimitJerk), 0);
+}
+
 TEST(ReplanMonitor, BlockedTriggersAfterTimeoutThenCoolsDown) {
   ReplanMonitor mon;
   int n_trig = -1;
