@@ -7,6 +7,15 @@
 #include "navigation/core/angle.hpp"
 
 namespace bisnav {
+namespace {
+
+// Near a mapped obstacle, or outside the mapped grid (unknown to the planner, so never on a plan).
+bool explainedByMap(const DistanceField& field, const Vec2& p, double radius) {
+  const int c = field.geometry.col(p.x()), r = field.geometry.row(p.y());
+  return !field.geometry.contains(c, r) || field.at(p) <= radius;
+}
+
+}  // namespace
 
 StaticReliefStats computeRelievedSectorDistances(const LaserScan& scan, const SectorOptions& o,
                                                  const Pose2& map_from_vehicle, const DistanceField& field,
@@ -25,8 +34,7 @@ StaticReliefStats computeRelievedSectorDistances(const LaserScan& scan, const Se
     ++st.returns;
     if (have_map) {
       const Vec2 p = map_from_vehicle * scan.pointInVehicle(i);
-      const int c = field.geometry.col(p.x()), rr = field.geometry.row(p.y());
-      if (field.geometry.contains(c, rr) && field.at(p) <= relief.match_radius_m) {
+      if (explainedByMap(field, p, relief.match_radius_m)) {
         ++st.mapped;
         // Ramp: no relief at guard_m and below (a mapped obstacle that close is a danger whatever the
         // plan says), the full relief from guard_m + ramp_m on; continuous and monotonic in r.
@@ -46,8 +54,7 @@ int removeMappedReturns(const LaserScan& scan, const Pose2& map_from_vehicle, co
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (!scan.valid(i)) continue;
     const Vec2 p = map_from_vehicle * scan.pointInVehicle(i);
-    const int c = field.geometry.col(p.x()), rr = field.geometry.row(p.y());
-    if (field.geometry.contains(c, rr) && field.at(p) <= relief.match_radius_m) {
+    if (explainedByMap(field, p, relief.match_radius_m)) {
       out.ranges[i] = std::numeric_limits<float>::quiet_NaN();
       ++mapped;
     }

@@ -6,7 +6,8 @@
 // and pushes its steering by ~0.15 rad, so the flat law leaves its validity domain on a route the
 // planner has already cleared of those obstacles (with its safety margin). Here a return whose end
 // point lies within match_radius_m of an obstacle of the static map (the distance field the plan was
-// made on) counts relief_m farther than measured. Unmapped returns (pedestrians, a van parked after the
+// made on; unknown cells and points outside the grid count as obstacles there too) counts relief_m
+// farther than measured. Unmapped returns (pedestrians, a van parked after the
 // mapping run) enter unchanged, and a mapped obstacle still acts when it comes really close (after a
 // large deviation or a localisation error): a mapped return at r acts like an unexpected one at
 // r + relief_m (linearly less between guard_m + ramp_m and guard_m, none below guard_m).

@@ -55,7 +55,7 @@ FlatLawOutput FlatControlLaw::update(const VehicleState& m, const FlatReference&
   const double phi_max = model_->params().limits.phi_max;
   phi_cmd_ = std::clamp(phi_cmd_ + out.phi_dot * dt, m.phi - opt_.max_phi_lead, m.phi + opt_.max_phi_lead);
   phi_cmd_ = std::clamp(phi_cmd_, -phi_max, phi_max);
-  out.command.phi = phi_cmd_;
+  out.command.phi = std::clamp(phi_cmd_ + opt_.steer_lead_s * out.phi_dot, -phi_max, phi_max);
   v_ += a * dt;
   a_ += out.j * dt;
   // Anti-windup on the measured speed (the longitudinal twin of max_phi_lead): when the car is held back

@@ -37,6 +37,10 @@ struct FlatLawOptions {
   double v_min = 0.05;       // m/s, |v_H| below which sigma = 0 (cusp handling)
   double v_regular = 0.25;   // m/s, below it sigma = num v^2 / v_regular^4 instead of num / v^2
   double max_phi_lead = 0.15;// rad, |phi_cmd - phi_measured| bound (servo lag anti-windup)
+  // Steering lead (design addition): a first-order servo with time constant tau lags a ramp by
+  // tau x rate, so the command is sent as phi_cmd + steer_lead_s phi'_cmd. 0 = off; set it to the
+  // identified servo time constant. (The same lead on the speed made exec_static worse: not offered.)
+  double steer_lead_s = 0.0;
   double max_v_lead = 0.0;   // m/s, |v_H - measured v_H| bound (speed anti-windup); 0 = off (the plain
                              // §2.6 law); the mission runner uses 0.3
 };

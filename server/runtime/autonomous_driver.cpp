@@ -38,6 +38,7 @@ struct AutoConfig {
   bool prediction = true, avoidance = true, static_relief = true;
   double budget_s = 5.0, safety_margin = 0.15, replan_latency_s = 0.5;
   int attempts = 3;
+  double steer_lag_s = 0.0;  // identified steering-servo time constant (flat law lead)
   double kappa_margin = 0.98;  // the planner default; lower = steering authority left for the feedback
   double flat_pos = 1.0, flat_head = rad(15.0);
 };
@@ -288,6 +289,7 @@ class AutonomousDriver final : public ScenarioDriver {
     opt.selector.flat_heading_out = cfg_.flat_head;
     opt.selector.flat_heading_in = 0.5 * cfg_.flat_head;
     opt.odometry_max_age_s = 4.0 * dt_;
+    opt.flat_law.steer_lead_s = cfg_.steer_lag_s;
     const Pose2 map_from_odom = start * in.odometry_pose.odom_from_vehicle.inverse();
     std::unique_ptr<Localiser> loc;
     if (cfg_.slam) {
@@ -417,7 +419,7 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
   auto parsed = toResult([&]() -> bool {
     const YamlView& b = ctx.config;
     b.rejectUnknown({"type", "map", "map_from", "mapping", "goal", "goal_tolerance", "speed", "localiser", "filter",
-                     "prediction", "avoidance", "static_relief", "planner", "selector"});
+                     "prediction", "avoidance", "static_relief", "planner", "selector", "actuator_lag"});
     const int sources = (b.has("map") ? 1 : 0) + (b.has("map_from") ? 1 : 0) + (b.has("mapping") ? 1 : 0);
     if (sources != 1) b.fail("map", "give exactly one map source: map (saved file), map_from (mapping scenario) or mapping (phase)");
     if (b.has("map")) cfg.map_file = resolvePath(ctx.scenario_dir, b.string("map"));
@@ -444,6 +446,10 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
       cfg.safety_margin = p->number("safety_margin", 0.15, 0.0, 2.0);
       cfg.attempts = p->integer("attempts", 3, 1, 20);
       cfg.replan_latency_s = p->number("replan_latency_s", 0.5, 0.0, 30.0);
+    }
+    if (auto l = b.optional("actuator_lag")) {
+      l->rejectUnknown({"steer_s"});
+      cfg.steer_lag_s = l->number("steer_s", 0.0, 0.0, 2.0);
     }
     if (auto s = b.optional("selector")) {
       s->rejectUnknown({"flat_position_m", "flat_heading_deg"});

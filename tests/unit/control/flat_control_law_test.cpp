@@ -149,6 +149,24 @@ TEST(FlatControlLaw, NotifyAppliedKeepsTheAppliedAcceleration) {
   EXPECT_NEAR(law.compensatorAccel(), 0.3, 1e-12);
 }
 
+TEST(FlatControlLaw, SteeringLeadAddsTauTimesRate) {
+  auto m = test::model();
+  FlatLawOptions with;
+  with.steer_lead_s = 0.1;
+  FlatControlLaw plain(m), lead(m, with);
+  VehicleState s;
+  s.v = 1.0;
+  plain.reset(s, 1.0, 0.0);
+  lead.reset(s, 1.0, 0.0);
+  FlatReference ref;
+  ref.y = Vec2(0.0, 0.2);  // 0.2 m to the left: the law steers left
+  ref.dy = Vec2(1.0, 0.0);
+  const auto a = plain.update(s, ref, 0.05), b = lead.update(s, ref, 0.05);
+  ASSERT_GT(std::fabs(a.phi_dot), 1e-3);
+  EXPECT_NEAR(b.command.phi, a.command.phi + 0.1 * a.phi_dot, 1e-12);
+  EXPECT_NEAR(b.command.v, a.command.v, 1e-12);
+}
+
 TEST(TrajectoryReference, InterpolatesAndClamps) {
   auto m = test::model();
   const auto tr = test::sampleTrajectory(*m, test::straight(1.0), 5.0, 0.05);
