@@ -126,7 +126,7 @@ void AppImpl::publish(std::uint64_t seq, double now, const Command& cmd, const s
     f->nominal = Pose2{tt->nominal.x(), tt->nominal.y(), 0.0};  // H*(tau), the flat output point
     f->planned = tt->desired;
     std::array<double, 8> sec{};
-    const int n = std::max(1, tt->sector_count);
+    const int n = std::clamp(tt->sector_count, 1, TickTelemetry::kMaxSectors);
     for (int k = 0; k < 8; ++k) {  // 8 display sectors from the runner's sectors (min over each eighth)
       double d = 1e9;
       for (int i = k * n / 8; i < std::max(k * n / 8 + 1, (k + 1) * n / 8) && i < n; ++i) d = std::min(d, tt->sectors[static_cast<std::size_t>(i)]);
@@ -138,7 +138,7 @@ void AppImpl::publish(std::uint64_t seq, double now, const Command& cmd, const s
       const auto& lim = scenario_.vehicle.limits;
       av->v_cells = tt->dist_v, av->phi_cells = tt->dist_phi;
       av->v_min = -lim.v_reverse_max, av->v_max = lim.v_max, av->phi_min = -lim.phi_max, av->phi_max = lim.phi_max;
-      av->values.assign(tt->distribution.begin(), tt->distribution.begin() + tt->dist_v * tt->dist_phi);
+      av->values.assign(tt->distribution.begin(), tt->distribution.begin() + std::clamp(tt->dist_v * tt->dist_phi, 0, TickTelemetry::kMaxGrid));
       av->desired = tt->desired;
       av->fused = tt->avoided;
       f->avoidance = std::move(av);

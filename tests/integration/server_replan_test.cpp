@@ -78,7 +78,7 @@ TEST(ServerReplan, ReplansAreWiredToThePlannerWorkerAndSwitchSmoothly) {
   live.send(Json{{"type", "subscribe"}, {"topics", {"telemetry"}}, {"decimation", 1}});
   ASSERT_EQ(call(bhttp::verb::post, "/api/v1/missions/current/start").status, 200);
 
-  int replan_events = 0, switched_events = 0;
+  int replan_events = 0, switched_events = 0, planning_events = 0;
   bool saw_replanning_state = false;
   std::vector<std::string> path_ids;
   double prev_v = 0.0, prev_t = -1.0, max_dv_rate = 0.0;
@@ -92,6 +92,7 @@ TEST(ServerReplan, ReplansAreWiredToThePlannerWorkerAndSwitchSmoothly) {
     if (j["type"] == "replan") {
       if (replan_events == 0) first_replan_t = j["replan"]["t"].get<double>();
       ++replan_events;
+      if (j["replan"]["status"] == "planning") ++planning_events;
       if (j["replan"]["status"] == "switched") {
         ++switched_events;
         path_ids.push_back(j["replan"]["pathId"].get<std::string>());
@@ -121,7 +122,10 @@ TEST(ServerReplan, ReplansAreWiredToThePlannerWorkerAndSwitchSmoothly) {
               static_cast<unsigned long long>(missed1 - missed0), s["mission"]["lastReplan"].dump().c_str());
   EXPECT_GE(replan_events, 2) << "each replan announces itself (planning) and its outcome";
   EXPECT_GE(switched_events, 1) << "at least one replan produced a new trajectory";
-  EXPECT_TRUE(saw_replanning_state) << "the workflow passes through replanning";
+  // The "planning" event is sent right after the workflow entered `replanning`; the state itself may
+  // last less than a tick (a 7 ms replan) and so be coalesced out of the telemetry frames.
+  EXPECT_GE(planning_events, 1) << "the workflow passes through replanning";
+  std::printf("REPLAN: replanning state seen in telemetry: %s\n", saw_replanning_state ? "yes" : "no (shorter than a tick)");
   for (const auto& id : path_ids) EXPECT_NE(id, path0);
   EXPECT_GE(s["mission"]["replans"].get<int>(), 1) << s.dump();
   ASSERT_TRUE(s["mission"]["lastReplan"].is_object()) << s.dump();
