@@ -222,6 +222,11 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   if (opt_.use_avoidance) {
     const AvoidanceResult r = avoidance_.fuse(desired.v, desired.phi, sectors_.view());
     avoided = {r.v, r.phi};
+    // Stop band: the sub-models scale V_d (mu_V = V_d sig(D)), so with a pedestrian at contact and a
+    // high desired speed the argmax still creeps at ~0.05 m/s (a moving car at contact). Once the
+    // avoidance has braked below avoidance_stop_speed, hold the car still.
+    if (std::fabs(avoided.v) < opt_.avoidance_stop_speed && std::fabs(avoided.v) < 0.5 * std::fabs(desired.v))
+      avoided.v = 0.0;
     if (want_distribution_.load(std::memory_order_relaxed)) {
       avoidance_.fusedGrid(grid_);
       tel_.has_distribution = true;

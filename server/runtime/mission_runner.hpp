@@ -80,6 +80,7 @@ struct MissionRunnerOptions {
   double goal_heading_tol_rad = 0.2;
   double arrive_speed = 0.05;          // m/s, |v| below which the car counts as stopped at the goal
   bool use_avoidance = true;
+  double avoidance_stop_speed = 0.1;   // m/s, an avoided |V| below this (and below V_d / 2) becomes 0
   bool publish_distribution = false;   // fill TickTelemetry::distribution every tick
   SectorOptions sectors;
   StaticReliefOptions static_relief;   // used once setStaticMap() gave a map
