@@ -143,7 +143,7 @@ TEST(Slam, SparseCornerLoopConvergesWithoutDuplicates) {
     EXPECT_EQ(st.mapped, lms.size());  // every landmark once: loop closures were associated
     EXPECT_LT(st.pos_err_max, 0.25);
     EXPECT_LT(st.heading_err_max, rad(2.0));
-    EXPECT_LT(st.map_rms, 0.20);  // the GPF keeps the first lap's exploration drift (0.13 m measured)
+    EXPECT_LT(st.map_rms, 0.20);  // the GPF keeps the first lap's exploration drift in its map
   }
 }
 
