@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Dense>
-
 #include "navigation/slam/odometry_prediction.hpp"
 #include "navigation/slam/rigid_fit.hpp"
 
@@ -75,24 +73,6 @@ double GeometricProjectionFilter::landmarkVar(const Landmark& l) const {
   return l.obs_var_sum / std::max(1, l.seen) / std::max(1, l.seen) * 1.0 + f;
 }
 
-Eigen::Matrix2d GeometricProjectionFilter::sightingCov(const LandmarkObservation& z) const {
-  const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
-  Eigen::Matrix2d R;
-  R << c, -s, s, c;
-  Eigen::Matrix<double, 2, 3> J;
-  J << 1, 0, -s * z.p.x() - c * z.p.y(), 0, 1, c * z.p.x() - s * z.p.y();
-  Eigen::Matrix2d C = R * z.cov * R.transpose() + J * cov_ * J.transpose();
-  C.diagonal().array() += 1e-12;
-  return C;
-}
-
-void GeometricProjectionFilter::fuseSighting(Landmark& l, const Vec2& w, const Eigen::Matrix2d& cov) {
-  const Eigen::Matrix2d W = cov.inverse();
-  l.info += W;
-  l.info_vec += W * w;
-  l.p = l.info.ldlt().solve(l.info_vec);
-}
-
 std::vector<MapLandmark> GeometricProjectionFilter::candidates(std::vector<int>& slot_of_candidate) const {
   std::vector<MapLandmark> out;
   slot_of_candidate.clear();
@@ -126,27 +106,16 @@ SlamUpdateInfo GeometricProjectionFilter::update(const std::vector<LandmarkObser
     const AssociationResult a = associate(obs, cand, pose_, cov_, opt_.association);
     for (auto [i, c] : a.pairs) slot_of_obs[static_cast<std::size_t>(i)] = slot_of_cand[static_cast<std::size_t>(c)];
   }
-  std::vector<char> matched_before(obs.size(), 0);
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    matched_before[i] = slot_of_obs[i] >= 0 ? 1 : 0;
-    info.matched += matched_before[i];
-  }
   // 2. Pose from the matched landmarks with the odometry prediction as prior.
   const Pose2 predicted = pose_;
   const Eigen::Matrix3d predicted_cov = cov_ + Eigen::Matrix3d::Identity() * 1e-12;
-  // Delayed initialisation: a tentative landmark's position comes from the poses it was seen
-  // from, so it constrains the pose only when no confirmed landmark is matched.
   auto fit = [&](Eigen::Matrix3d* cov_out, double* rms_out, double* ref_out) {
     std::vector<PointMatch> pm;
     std::vector<Vec2> zs, xs;
-    bool any_confirmed = false;
-    for (std::size_t i = 0; i < obs.size(); ++i)
-      if (matched_before[i] && lms_[static_cast<std::size_t>(slot_of_obs[i])].confirmed) any_confirmed = true;
     for (std::size_t i = 0; i < obs.size(); ++i) {
       const int s = slot_of_obs[i];
-      if (s < 0 || !matched_before[i]) continue;
+      if (s < 0) continue;
       const Landmark& l = lms_[static_cast<std::size_t>(s)];
-      if (any_confirmed && !l.confirmed) continue;
       pm.push_back({obs[i].p, obs[i].cov, l.p, Eigen::Matrix2d::Identity() * landmarkVar(l)});
       zs.push_back(obs[i].p);
       xs.push_back(l.p);
@@ -173,6 +142,11 @@ SlamUpdateInfo GeometricProjectionFilter::update(const std::vector<LandmarkObser
   };
   Eigen::Matrix3d fit_cov = predicted_cov;
   pose_ = fit(&fit_cov, nullptr, nullptr);
+  std::vector<char> matched_before(obs.size(), 0);
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    matched_before[i] = slot_of_obs[i] >= 0 ? 1 : 0;
+    info.matched += matched_before[i];
+  }
   if (info.matched > 0) cov_ = fit_cov;
 
   if (mapping) {
@@ -192,7 +166,6 @@ SlamUpdateInfo GeometricProjectionFilter::update(const std::vector<LandmarkObser
       if (!clear) continue;
       const int id = opt_.use_ids ? obs[i].id : next_id_;
       slot_of_obs[i] = addLandmark(id, w, 0.5 * obs[i].cov.trace());
-      fuseSighting(lms_[static_cast<std::size_t>(slot_of_obs[i])], w, sightingCov(obs[i]));
       ++info.added;
     }
     // 4. Scalar filters on the pose-invariant quantities, then projection.
@@ -218,7 +191,6 @@ SlamUpdateInfo GeometricProjectionFilter::update(const std::vector<LandmarkObser
     if (matched_before[i] && mapping) {
       ++l.seen;
       l.obs_var_sum += 0.5 * obs[i].cov.trace();
-      if (!l.confirmed) fuseSighting(l, pose_ * obs[i].p, sightingCov(obs[i]));
     }
     info.assigned[i] = l.id;
   }

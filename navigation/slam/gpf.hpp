@@ -15,13 +15,7 @@
 // overwrite the filtered means. The robot pose comes from the matched landmarks by a weighted rigid
 // fit (§5 step 5), [DESIGN] extended with the odometry prediction as a Gaussian prior so that 1-2
 // landmarks in view still correct it. Data association: correspondence-graph maximum clique
-// (correspondence.hpp). New landmarks start tentative (delayed initialisation [DESIGN]): while
-// tentative, the position is the information-weighted mean of all its map-frame sightings, each
-// weighted by the observation covariance plus the pose covariance of that scan mapped through
-// pose * z (so sightings from well-localised poses and at short range dominate the first,
-// usually long-range one); it takes no part in the projection (its constraint filters run
-// meanwhile) and does not constrain the pose while a confirmed landmark is matched. It is
-// confirmed after options.confirm_after sightings; a tentative landmark that is missed
+// (correspondence.hpp). New landmarks start tentative; a tentative landmark that is missed
 // options.prune_misses times while in view is pruned with its constraints.
 #include <cstdint>
 #include <unordered_map>
@@ -65,10 +59,6 @@ class GeometricProjectionFilter final : public LandmarkSlam {
     int missed = 0;
     bool confirmed = false;
     bool alive = true;
-    // Tentative landmarks (delayed initialisation): information form of the map-frame position
-    // fused from every sighting, each with the observation and the pose covariance at that scan.
-    Eigen::Matrix2d info = Eigen::Matrix2d::Zero();
-    Vec2 info_vec = Vec2::Zero();
     std::vector<std::uint32_t> constraints;  // indices into cons_
   };
   struct Constraint {
@@ -79,10 +69,6 @@ class GeometricProjectionFilter final : public LandmarkSlam {
 
   int slotOf(int id) const;
   int addLandmark(int id, const Vec2& p, double var);
-  // Map-frame sighting of observation z from the current pose: position and covariance
-  // (observation rotated + pose covariance through the Jacobian of pose * z).
-  Eigen::Matrix2d sightingCov(const LandmarkObservation& z) const;
-  void fuseSighting(Landmark& l, const Vec2& w, const Eigen::Matrix2d& cov);
   void removeLandmark(int slot);
   void filterConstraints(const std::vector<int>& slots, const std::vector<LandmarkObservation>& obs,
                          const std::vector<int>& obs_of_slot);

@@ -165,10 +165,8 @@ void GeometricProjectionFilter::filterConstraints(const std::vector<int>& slots,
 void GeometricProjectionFilter::project(const std::vector<int>& slots_in) {
   std::vector<int> slots;
   std::vector<int> var_of(lms_.size(), -1);
-  // Tentative landmarks are positioned by their fused sightings (gpf.cpp), not by the projection;
-  // their constraints are filtered meanwhile and join the projection at confirmation.
   for (int s : slots_in) {
-    if (var_of[static_cast<std::size_t>(s)] >= 0 || !lms_[static_cast<std::size_t>(s)].confirmed) continue;
+    if (var_of[static_cast<std::size_t>(s)] >= 0) continue;
     var_of[static_cast<std::size_t>(s)] = static_cast<int>(slots.size());
     slots.push_back(s);
   }
@@ -181,11 +179,8 @@ void GeometricProjectionFilter::project(const std::vector<int>& slots_in) {
     for (std::uint32_t ci : lms_[static_cast<std::size_t>(s)].constraints) {
       if (!cons_[ci].alive || mark[ci]) continue;
       mark[ci] = 1;
-      const Constraint& c = cons_[ci];
-      if (!lms_[static_cast<std::size_t>(c.a)].confirmed || !lms_[static_cast<std::size_t>(c.b)].confirmed ||
-          (c.c >= 0 && !lms_[static_cast<std::size_t>(c.c)].confirmed))
-        continue;
       cs.push_back(ci);
+      const Constraint& c = cons_[ci];
       if (var_of[static_cast<std::size_t>(c.a)] < 0 || var_of[static_cast<std::size_t>(c.b)] < 0 ||
           (c.c >= 0 && var_of[static_cast<std::size_t>(c.c)] < 0))
         any_fixed = true;
