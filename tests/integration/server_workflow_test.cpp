@@ -12,18 +12,8 @@
 namespace bisnav::test {
 namespace {
 
-struct Ws {
-  net::io_context ioc;
-  beast::websocket::stream<beast::tcp_stream> ws{ioc};
-  bool connect(unsigned short port, const std::string& token) {
-    beast::error_code ec;
-    beast::get_lowest_layer(ws).connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), port), ec);
-    if (ec) return false;
-    ws.set_option(beast::websocket::stream_base::decorator(
-        [token](beast::websocket::request_type& req) { req.set("Authorization", "Bearer " + token); }));
-    ws.handshake("127.0.0.1:" + std::to_string(port), "/api/v1/ws", ec);
-    return !ec;
-  }
+// WsConn (server_harness.hpp) connects; this test reads in its own way.
+struct Ws : WsConn {
   Json read() {
     beast::flat_buffer b;
     beast::get_lowest_layer(ws).expires_after(std::chrono::seconds(3));
