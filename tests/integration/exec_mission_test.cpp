@@ -42,9 +42,9 @@ TEST(ExecMission, WholeMissionWithMappingPhaseReachesTheGoal) {
   EXPECT_GT(m["tick_us"]["n"].get<int>(), 100);
 }
 
-// DISABLED: the planner does not yet find the long lane-1 -> aisle -> lane-2 route within its budget
-// (TIMEOUT, see docs/planner.md); re-enable when it does.
-TEST(ExecMission, DISABLED_ReplayedCrowdZara01NoAtFaultCollision) {
+// One seed of the replayed zara01 crowd on the long lane-1 -> aisle -> lane-2 route (seed 1; the
+// 20-seed figures are in docs/execution.md: other seeds still have at-fault contacts).
+TEST(ExecMission, ReplayedCrowdZara01NoAtFaultCollision) {
   if (!std::filesystem::exists("../shared/data/eth_ucy_trajectron/crowds_zara01.txt"))
     GTEST_SKIP() << "../shared/data/eth_ucy_trajectron is absent (public ETH/UCY data)";
   const nlohmann::json m = run("config/scenarios/exec_crowd_zara01.yaml");
@@ -54,8 +54,8 @@ TEST(ExecMission, DISABLED_ReplayedCrowdZara01NoAtFaultCollision) {
   EXPECT_TRUE(m["reached"].get<bool>()) << m.dump(1);
 }
 
-// DISABLED for the same planner limitation (the replan route needs the long detour).
-TEST(ExecMission, DISABLED_BlockedLaneForcesAReplanAndTheCarGetsThrough) {
+// The van + pallet in lane 1 are not in the map: the car is blocked, replans and gets through.
+TEST(ExecMission, BlockedLaneForcesAReplanAndTheCarGetsThrough) {
   const nlohmann::json m = run("config/scenarios/exec_blocked_lane.yaml");
   ASSERT_TRUE(m.contains("replans")) << m.dump(1);
   EXPECT_GE(m["replans"].get<int>(), 1) << m.dump(1);
