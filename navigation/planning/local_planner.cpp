@@ -1,4 +1,4 @@
-// Local planner shared by the searches: steering method + footprint check (tech-notes §6.1).
+// Limits and certified footprint clearance in the flat space (see internal/local_planner.hpp).
 #include "navigation/planning/internal/local_planner.hpp"
 
 #include <algorithm>
@@ -68,46 +68,6 @@ double LocalPlanner::clearance(const FlatConfig& q) const {
   }
   if (lb >= margin_ && std::isfinite(lb)) return lb;
   return checker_.clearance(pose);
-}
-
-bool LocalPlanner::connect(const FlatConfig& a, const FlatConfig& b, LocalSegment* out) const {
-  FlatLocalPath lp(a, b);
-  if (lp.degenerate()) return false;
-  if (!allow_reverse_ && lp.direction() < 0) return false;
-  double reg = 0.0;
-  std::vector<FlatPoint> pts = lp.sample(step_, radius_, &reg);
-  if (!lp.admissible(pts, reg, kappa_max_ * 1.0000001, dkappa_max_)) return false;
-  double min_c = 1e300;
-  // Check the middle first: collisions are more likely away from the (valid) end nodes.
-  const std::size_t n = pts.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = (k * 7919) % n;  // a fixed permutation when gcd(n, 7919) = 1
-    const double c = clearance(pts[i].config());
-    if (c < margin_) return false;
-    min_c = std::min(min_c, c);
-  }
-  if (n % 7919 == 0) {  // permutation degenerate: full sweep
-    for (const FlatPoint& f : pts)
-      if (clearance(f.config()) < margin_) return false;
-  }
-  if (out) {
-    out->path = lp;
-    out->length = pts.back().s;
-    out->min_clearance = min_c;
-    out->pts = std::move(pts);
-  }
-  return true;
-}
-
-bool LocalPlanner::straight(const FlatConfig& a, const FlatConfig& b) const {
-  const double dx = b.x - a.x, dy = b.y - a.y, dt = angleDiff(b.tau, a.tau);
-  const double motion = std::hypot(dx, dy) + radius_ * std::abs(dt);
-  const int n = std::max(1, static_cast<int>(std::ceil(motion / step_)));
-  for (int i = 1; i <= n; ++i) {
-    const double u = static_cast<double>(i) / n;
-    if (!valid(FlatConfig{a.x + u * dx, a.y + u * dy, a.tau + u * dt, 0.0})) return false;
-  }
-  return true;
 }
 
 }  // namespace bisnav::planning_internal

@@ -1,6 +1,7 @@
 #pragma once
-// Private to bisnav_planning: the local planner (steering method + footprint check) shared by the
-// searches, smoothing and the baseline. No OMPL types.
+// Private to bisnav_planning: the planner's limits (kappa_max, sharpness) and its certified footprint
+// clearance in the flat space, shared by the search, the steering connections and the baseline.
+// No OMPL types.
 #include <algorithm>
 #include <functional>
 #include <random>
@@ -10,13 +11,6 @@
 #include "navigation/planning/steering.hpp"
 
 namespace bisnav::planning_internal {
-
-struct LocalSegment {
-  FlatLocalPath path;
-  std::vector<FlatPoint> pts;  // s from 0 at the segment start
-  double length = 0.0;
-  double min_clearance = 0.0;
-};
 
 // Lipschitz constant of DistanceField::at (bilinear interpolation of a 1-Lipschitz distance): a
 // clearance c leaves (c - margin) / kFieldLipschitz of body motion certainly free.
@@ -44,11 +38,6 @@ class LocalPlanner {
   double clearance(const FlatConfig& q) const;
   double exactClearance(const FlatConfig& q) const { return checker_.clearance(poseOf(q)); }
   bool valid(const FlatConfig& q) const { return clearance(q) >= margin_; }
-
-  // Steering-method local path from a to b: admissible and collision-free (checked every step_m).
-  bool connect(const FlatConfig& a, const FlatConfig& b, LocalSegment* out = nullptr) const;
-  // Holonomic straight local path in (x, y, tau) with kappa = 0 (step 1 of the two-step scheme).
-  bool straight(const FlatConfig& a, const FlatConfig& b) const;
 
   double kappaMax() const { return kappa_max_; }
   double dkappaMax() const { return dkappa_max_; }

@@ -29,6 +29,22 @@ inline std::vector<Vec2> randomLandmarks(int n, double w, double h, unsigned see
   return out;
 }
 
+// Landmarks within `range` in front of the step's true pose (180 degree field of view), with
+// Gaussian noise; id = the true landmark index.
+inline void observeLandmarks(SyntheticStep& s, const std::vector<Vec2>& lms, double range, double sigma,
+                             std::mt19937& rng, std::normal_distribution<double>& n01) {
+  const Pose2 inv = s.truth.inverse();
+  for (std::size_t q = 0; q < lms.size(); ++q) {
+    const Vec2 v = inv * lms[q];
+    if (v.norm() > range || v.x() < 0) continue;
+    LandmarkObservation o;
+    o.p = v + Vec2(sigma * n01(rng), sigma * n01(rng));
+    o.cov = Eigen::Matrix2d::Identity() * sigma * sigma;
+    o.id = static_cast<int>(q);
+    s.obs.push_back(o);
+  }
+}
+
 // A loop around an ellipse of radii (a, b), `steps` steps, observing landmarks within `range`
 // in front (180 degree field of view).
 inline std::vector<SyntheticStep> ellipseDrive(const std::vector<Vec2>& lms, double a, double b, int steps,
@@ -52,16 +68,7 @@ inline std::vector<SyntheticStep> ellipseDrive(const std::vector<Vec2>& lms, dou
       d.theta += 0.5 * odom_sigma * dist * n01(rng);
       s.odom_delta = d;
     }
-    const Pose2 inv = s.truth.inverse();
-    for (std::size_t q = 0; q < lms.size(); ++q) {
-      const Vec2 v = inv * lms[q];
-      if (v.norm() > range || v.x() < 0) continue;
-      LandmarkObservation o;
-      o.p = v + Vec2(sigma * n01(rng), sigma * n01(rng));
-      o.cov = Eigen::Matrix2d::Identity() * sigma * sigma;
-      o.id = static_cast<int>(q);
-      s.obs.push_back(o);
-    }
+    observeLandmarks(s, lms, range, sigma, rng, n01);
     if (shuffle) std::shuffle(s.obs.begin(), s.obs.end(), rng);
     prev = s.truth;
     out.push_back(std::move(s));
@@ -112,16 +119,7 @@ inline std::vector<SyntheticStep> rectangleDrive(const std::vector<Vec2>& lms, d
       d.theta = d.theta * (1.0 + yaw_scale) + 0.002 * dist * n01(rng);
       s.odom_delta = d;
     }
-    const Pose2 inv = s.truth.inverse();
-    for (std::size_t q = 0; q < lms.size(); ++q) {
-      const Vec2 v = inv * lms[q];
-      if (v.norm() > range || v.x() < 0) continue;
-      LandmarkObservation o;
-      o.p = v + Vec2(sigma * n01(rng), sigma * n01(rng));
-      o.cov = Eigen::Matrix2d::Identity() * sigma * sigma;
-      o.id = static_cast<int>(q);
-      s.obs.push_back(o);
-    }
+    observeLandmarks(s, lms, range, sigma, rng, n01);
     std::shuffle(s.obs.begin(), s.obs.end(), rng);
     out.push_back(std::move(s));
   }
