@@ -45,7 +45,7 @@ Planner::~Planner() = default;
 namespace {
 
 constexpr double kConnectSlack = 0.02;  // m, how far a CC realisation may leave its RS word's sweep
-constexpr double kFlicMaxTurning = 1.0;  // rad, total |turning| of an RS word below which §6.2 curves are tried  // m, how far a CC realisation may leave its RS word's sweep
+constexpr double kFlicMaxTurning = 1.0;  // rad, total |turning| of an RS word below which §6.2 curves are tried
 
 // Unique per plan (the path id the operator validates).
 std::uint64_t nextPathId(std::uint64_t seed) {
