@@ -2,16 +2,68 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "drivers/sim/geometry.hpp"
 #include "drivers/sim/world.hpp"
 
 namespace bisnav::sim {
 
+ContactGeometry contactGeometry(const std::vector<Vec2>& footprint, const Vec2& centre) {
+  ContactGeometry g;
+  const std::size_t n = footprint.size();
+  if (n == 0) return g;
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t edge = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = footprint[i];
+    const Vec2& b = footprint[(i + 1) % n];
+    const Vec2 q = closestOnSegment(centre, a, b);
+    const double d = (centre - q).squaredNorm();
+    if (d < best) {
+      best = d;
+      g.point = q;
+      edge = i;
+    }
+  }
+  if (!pointInPolygon(centre, footprint) && best > 1e-18) {
+    g.normal = (centre - g.point) / std::sqrt(best);
+    return g;
+  }
+  // Centre inside (or on) the footprint: the outward normal of the nearest edge.
+  double area2 = 0.0;  // > 0 = counter-clockwise
+  for (std::size_t i = 0; i < n; ++i) area2 += cross2(footprint[i], footprint[(i + 1) % n]);
+  const Vec2 e = footprint[(edge + 1) % n] - footprint[edge];
+  Vec2 out = area2 >= 0.0 ? Vec2(e.y(), -e.x()) : Vec2(-e.y(), e.x());
+  const double len = out.norm();
+  g.normal = len > 0.0 ? Vec2(out / len) : Vec2::Zero();
+  return g;
+}
+
+Vec2 footprintPointVelocity(const std::vector<Vec2>& previous, const std::vector<Vec2>& current, const Vec2& q,
+                            double dt) {
+  if (previous.size() != current.size() || current.size() < 2 || !(dt > 0.0)) return Vec2::Zero();
+  Vec2 c_prev = Vec2::Zero(), c_now = Vec2::Zero();
+  for (std::size_t i = 0; i < current.size(); ++i) {
+    c_prev += previous[i];
+    c_now += current[i];
+  }
+  c_prev /= static_cast<double>(previous.size());
+  c_now /= static_cast<double>(current.size());
+  const Vec2 ep = previous[1] - previous[0];
+  const Vec2 en = current[1] - current[0];
+  const double dth = std::atan2(cross2(ep, en), ep.dot(en));  // rotation previous -> current
+  const double c = std::cos(dth), s = std::sin(dth);
+  const Vec2 r = q - c_now;
+  const Vec2 q_prev = c_prev + Vec2(c * r.x() + s * r.y(), -s * r.x() + c * r.y());  // R(-dth) r
+  return (q - q_prev) / dt;
+}
+
 void CollisionMonitor::update(double t, const std::vector<Vec2>& footprint, double car_speed, const World& world,
                               const std::vector<Pedestrian>& pedestrians) {
   new_events_.clear();
   const bool moving = std::abs(car_speed) > moving_speed_;
+  const bool have_prev = prev_footprint_.size() == footprint.size() && t > prev_t_;
   // Static obstacles.
   thread_local std::vector<ObstacleContact> contacts;
   contacts.clear();
@@ -24,7 +76,14 @@ void CollisionMonitor::update(double t, const std::vector<Vec2>& footprint, doub
     if (!static_contacts_.count(key)) {
       ++static_count_;
       if (moving) ++static_fault_;
-      new_events_.push_back({t, "static", c.index, moving, car_speed});
+      CollisionEvent ev;
+      ev.t = t;
+      ev.what = "static";
+      ev.id = c.index;
+      ev.at_fault = moving;
+      ev.car_speed = car_speed;
+      ev.while_moving = moving;
+      new_events_.push_back(ev);
     }
   }
   static_contacts_ = std::move(now);
@@ -39,14 +98,31 @@ void CollisionMonitor::update(double t, const std::vector<Vec2>& footprint, doub
     if (d <= 0.0) {
       pnow.insert(p.id);
       if (!ped_contacts_.count(p.id)) {
+        CollisionEvent ev;
+        ev.t = t;
+        ev.what = "pedestrian";
+        ev.id = p.id;
+        ev.car_speed = car_speed;
+        ev.while_moving = moving;
+        const ContactGeometry g = contactGeometry(footprint, p.position);
+        ev.contact_point = g.point;
+        ev.normal = g.normal;
+        ev.car_closing_speed = have_prev
+                                   ? footprintPointVelocity(prev_footprint_, footprint, g.point, t - prev_t_).dot(g.normal)
+                                   : std::abs(car_speed);
+        ev.pedestrian_closing_speed = -p.velocity.dot(g.normal);
+        ev.at_fault = ev.car_closing_speed > closing_speed_;
         ++ped_count_;
-        if (moving) ++ped_fault_;
-        new_events_.push_back({t, "pedestrian", p.id, moving, car_speed});
+        if (moving) ++ped_moving_;
+        if (ev.at_fault) ++ped_fault_;
+        new_events_.push_back(ev);
       }
     }
   }
   ped_contacts_ = std::move(pnow);
   events_.insert(events_.end(), new_events_.begin(), new_events_.end());
+  prev_footprint_ = footprint;
+  prev_t_ = t;
 }
 
 }  // namespace bisnav::sim

@@ -1,11 +1,25 @@
 #pragma once
-// Collision accounting (issue 3 §6): the car's exact footprint polygon against static obstacles
-// (polygons, cylinders) and pedestrians (circles). A contact EVENT is counted once when a contact
-// with one object begins (rising edge per object). It is "at fault" when the car moves
-// (|v_F| > moving_speed, 0.05 m/s) at the start of the contact; a pedestrian walking into a
-// stopped car is counted but not at fault. Tracks the minimum clearance (m, >= 0) to pedestrians and
-// to static obstacles over the run (static clearance searched up to static_search m).
-// Single-threaded.
+// Collision accounting (issue 3 §6, at-fault rule revised in issue 6): the car's exact footprint
+// polygon against static obstacles (polygons, cylinders) and pedestrians (circles). A contact
+// EVENT is counted once when a contact with one object begins (rising edge per object).
+//
+// At fault (pedestrians): the CAR's motion closed the gap. At the start of the contact, q is the
+// point of the footprint boundary nearest to the pedestrian's centre c and n the unit contact
+// normal from the car towards the pedestrian ((c - q)/|c - q|; the outward normal of the nearest
+// edge when c is already inside the footprint). The velocity u_q of the car's body at q is the
+// rigid motion of the footprint between the previous update and this one (exact for any
+// kinematics: bi-steering, reverse, the rear corner swinging out in a turn). The contact is at
+// fault when u_q . n > closing_speed (0.05 m/s by default): the car drove its footprint into
+// the pedestrian. A pedestrian walking into the side of a car driving straight (u_q parallel to
+// the side, u_q . n = 0) or into a stopped car is counted but not at fault. Without a previous
+// footprint (the very first update) the closing speed is taken as |car_speed| (conservative).
+// The former rule (car |v_F| > moving_speed at contact start, whatever the geometry) is kept as
+// the separate figure pedestrianWhileMoving() so nothing is hidden.
+// Static obstacles do not move: a static contact is at fault when the car moves (|v_F| >
+// moving_speed) at its start.
+//
+// Tracks the minimum clearance (m, >= 0) to pedestrians and to static obstacles over the run
+// (static clearance searched up to static_search m). Single-threaded.
 #include <set>
 #include <string>
 #include <utility>
@@ -20,14 +34,37 @@ struct CollisionEvent {
   std::string what;   // "static" | "pedestrian"
   int id = -1;        // pedestrian id, or obstacle index
   bool at_fault = false;
-  double car_speed = 0.0;
+  double car_speed = 0.0;             // m/s, signed v_F at contact start
+  bool while_moving = false;          // |car_speed| > moving_speed (the former at-fault rule)
+  double car_closing_speed = 0.0;     // m/s, u_q . n (pedestrians; > 0 = the car moved towards it)
+  double pedestrian_closing_speed = 0.0;  // m/s, -v_ped . n (> 0 = the pedestrian moved towards the car)
+  Vec2 contact_point = Vec2::Zero();  // q, map frame
+  Vec2 normal = Vec2::Zero();         // n, car -> pedestrian
 };
+
+// Contact geometry of a pedestrian circle and the car footprint: nearest boundary point and the
+// normal from the car towards the centre (see the header comment).
+struct ContactGeometry {
+  Vec2 point = Vec2::Zero();
+  Vec2 normal = Vec2::Zero();
+};
+ContactGeometry contactGeometry(const std::vector<Vec2>& footprint, const Vec2& centre);
+
+// Velocity (m/s) of the body point q (on the current footprint) under the rigid motion that maps
+// the previous footprint onto the current one in dt seconds (same vertex order, >= 2 vertices).
+Vec2 footprintPointVelocity(const std::vector<Vec2>& previous, const std::vector<Vec2>& current, const Vec2& q,
+                            double dt);
 
 class CollisionMonitor {
  public:
-  explicit CollisionMonitor(double moving_speed = 0.05, double static_search = 5.0, double pedestrian_search = 30.0)
-      : moving_speed_(moving_speed), static_search_(static_search), ped_search_(pedestrian_search) {}
+  explicit CollisionMonitor(double moving_speed = 0.05, double static_search = 5.0, double pedestrian_search = 30.0,
+                            double closing_speed = 0.05)
+      : moving_speed_(moving_speed),
+        static_search_(static_search),
+        ped_search_(pedestrian_search),
+        closing_speed_(closing_speed) {}
 
+  // footprint: the car's polygon at time t (same vertex order every call); car_speed: signed v_F.
   void update(double t, const std::vector<Vec2>& footprint, double car_speed, const World& world,
               const std::vector<Pedestrian>& pedestrians);
 
@@ -35,6 +72,7 @@ class CollisionMonitor {
   int staticAtFault() const { return static_fault_; }
   int pedestrianCollisions() const { return ped_count_; }
   int pedestrianAtFault() const { return ped_fault_; }
+  int pedestrianWhileMoving() const { return ped_moving_; }  // the former rule, for comparison
   // Minimum clearances so far; negative = never within the search range.
   double minPedestrianClearance() const { return min_ped_; }
   double minStaticClearance() const { return min_static_; }
@@ -43,12 +81,14 @@ class CollisionMonitor {
   const std::vector<CollisionEvent>& newEvents() const { return new_events_; }
 
  private:
-  double moving_speed_, static_search_, ped_search_;
+  double moving_speed_, static_search_, ped_search_, closing_speed_;
   std::set<std::pair<int, int>> static_contacts_;  // (cylinder?1:0, index)
   std::set<int> ped_contacts_;
-  int static_count_ = 0, static_fault_ = 0, ped_count_ = 0, ped_fault_ = 0;
+  int static_count_ = 0, static_fault_ = 0, ped_count_ = 0, ped_fault_ = 0, ped_moving_ = 0;
   double min_ped_ = -1.0, min_static_ = -1.0;
   std::vector<CollisionEvent> events_, new_events_;
+  std::vector<Vec2> prev_footprint_;
+  double prev_t_ = 0.0;
 };
 
 }  // namespace bisnav::sim

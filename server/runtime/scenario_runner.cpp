@@ -164,7 +164,11 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
     for (const auto& e : simulation.collisions().newEvents()) {
       if (opt.log) {
         nlohmann::json ev{{"type", "collision"}, {"t", r4(e.t)}, {"what", e.what}, {"id", e.id},
-                          {"at_fault", e.at_fault}, {"car_speed", r4(e.car_speed)}};
+                          {"at_fault", e.at_fault}, {"car_speed", r4(e.car_speed)},
+                          {"while_moving", e.while_moving}, {"car_closing_speed", r4(e.car_closing_speed)},
+                          {"pedestrian_closing_speed", r4(e.pedestrian_closing_speed)},
+                          {"contact", {r4(e.contact_point.x()), r4(e.contact_point.y())}},
+                          {"normal", {r4(e.normal.x()), r4(e.normal.y())}}};
         *opt.log << ev.dump() << '\n';
       }
       if (sc.stop_on_collision && e.at_fault) stop = true;
@@ -193,7 +197,8 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
   m["collisions"] = {{"static", col.staticCollisions()},
                      {"static_at_fault", col.staticAtFault()},
                      {"pedestrian", col.pedestrianCollisions()},
-                     {"pedestrian_at_fault", col.pedestrianAtFault()}};
+                     {"pedestrian_at_fault", col.pedestrianAtFault()},
+                     {"pedestrian_while_moving", col.pedestrianWhileMoving()}};
   auto clr = [](double v) { return v < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
   m["min_clearance_m"] = {{"pedestrian", clr(col.minPedestrianClearance())}, {"static", clr(col.minStaticClearance())}};
   m["end_reason"] = end_reason;

@@ -22,6 +22,14 @@ PolygonObstacle box(double x0, double y0, double x1, double y1) {
 
 std::vector<Vec2> carAt(double x, double y) { return {{x - 1, y - 0.6}, {x + 1, y - 0.6}, {x + 1, y + 0.6}, {x - 1, y + 0.6}}; }
 
+// The same 2 m x 1.2 m car centred at (x, y) with heading th.
+std::vector<Vec2> carPose(double x, double y, double th) {
+  std::vector<Vec2> out;
+  const double c = std::cos(th), s = std::sin(th);
+  for (const Vec2& v : carAt(0.0, 0.0)) out.emplace_back(x + c * v.x() - s * v.y(), y + s * v.x() + c * v.y());
+  return out;
+}
+
 TEST(SimSocialForce, NoPedestrianPassesThroughAWall) {
   // A 0.2 m thin wall at x = 10 across the whole region: agents spawn and aim on both sides.
   WorldSpec s;
@@ -119,6 +127,91 @@ TEST(SimCollision, PedestrianWalkingIntoStoppedCarIsNotAtFault) {
   }
   EXPECT_EQ(mon.pedestrianCollisions(), 1);
   EXPECT_EQ(mon.pedestrianAtFault(), 0);
+}
+
+TEST(SimCollision, PedestrianWalkingIntoTheSideOfACarDrivingStraightIsNotAtFault) {
+  // The car drives along x at 1 m/s; a pedestrian at x = 2 walks down (-y) at 1 m/s onto its left
+  // side (y = 0.6 + r): the car's side moves parallel to itself, the pedestrian closed the gap.
+  WorldSpec s;
+  auto w = World::create(s);
+  ASSERT_TRUE(w.ok());
+  CollisionMonitor mon;
+  Pedestrian p;
+  p.id = 5;
+  p.velocity = Vec2(0.0, -1.0);
+  for (int k = 0; k <= 60; ++k) {  // contact at t = 2.15 s (y = 0.85), the car spans x 1.15..3.15
+    const double t = 0.05 * k;
+    p.position = Vec2(2.0, 3.0 - t);
+    mon.update(t, carAt(t, 0.0), 1.0, **w, {p});
+  }
+  ASSERT_EQ(mon.pedestrianCollisions(), 1);
+  EXPECT_EQ(mon.pedestrianAtFault(), 0);
+  EXPECT_EQ(mon.pedestrianWhileMoving(), 1);  // the former rule blamed the car
+  const CollisionEvent& e = mon.events()[0];
+  EXPECT_FALSE(e.at_fault);
+  EXPECT_TRUE(e.while_moving);
+  EXPECT_NEAR(e.car_closing_speed, 0.0, 1e-9);
+  EXPECT_NEAR(e.pedestrian_closing_speed, 1.0, 1e-9);
+  EXPECT_NEAR(e.normal.y(), 1.0, 1e-9);
+}
+
+TEST(SimCollision, CarDrivingIntoAStandingPedestrianIsAtFaultInReverseToo) {
+  WorldSpec s;
+  auto w = World::create(s);
+  ASSERT_TRUE(w.ok());
+  CollisionMonitor mon;
+  Pedestrian p;
+  p.id = 9;
+  p.position = Vec2(-4.0, 0.0);
+  for (int k = 0; k <= 130; ++k) {  // reversing at 0.5 m/s: the rear edge (x - 1) reaches x = -3.75 at 5.5 s
+    const double t = 0.05 * k;
+    mon.update(t, carAt(-0.5 * t, 0.0), -0.5, **w, {p});
+  }
+  ASSERT_EQ(mon.pedestrianCollisions(), 1);
+  EXPECT_EQ(mon.pedestrianAtFault(), 1);
+  EXPECT_NEAR(mon.events()[0].car_closing_speed, 0.5, 1e-9);
+  EXPECT_NEAR(mon.events()[0].normal.x(), -1.0, 1e-9);
+}
+
+TEST(SimCollision, CarTurningItsRearCornerIntoAPedestrianIsAtFault) {
+  // A bi-steered car turns left about the centre (0, 2.5) at 0.4 rad/s (1 m/s at its centre):
+  // its rear-right part swings out (-y) into a pedestrian standing still just right of it.
+  WorldSpec s;
+  auto w = World::create(s);
+  ASSERT_TRUE(w.ok());
+  const Vec2 centre(0.0, 2.5);
+  const double omega = 0.4;
+  Pedestrian p;
+  p.id = 4;
+  // Standing on the arc the rear-right corner (radius 3.257 m about the centre) sweeps, 0.3 rad
+  // ahead of it, at 3.42 m from the centre: 0.07 m clear of the right side (3.1 m) at the start.
+  const double beta = std::atan2(-3.1, -1.0) + 0.3;
+  p.position = centre + 3.42 * Vec2(std::cos(beta), std::sin(beta));
+  CollisionMonitor mon;
+  for (int k = 0; k <= 40 && mon.pedestrianCollisions() == 0; ++k) {
+    const double th = omega * 0.05 * k;
+    const Vec2 c = centre + Vec2(2.5 * std::sin(th), -2.5 * std::cos(th));
+    mon.update(0.05 * k, carPose(c.x(), c.y(), th), 1.0, **w, {p});
+  }
+  ASSERT_EQ(mon.pedestrianCollisions(), 1);
+  EXPECT_EQ(mon.pedestrianAtFault(), 1);
+  EXPECT_GT(mon.events()[0].car_closing_speed, 0.05);
+  EXPECT_EQ(mon.events()[0].pedestrian_closing_speed, 0.0);
+  // Driving straight instead, the same pedestrian is never touched.
+  CollisionMonitor straight;
+  for (int k = 0; k <= 40; ++k) straight.update(0.05 * k, carAt(0.05 * k, 0.0), 1.0, **w, {p});
+  EXPECT_EQ(straight.pedestrianCollisions(), 0);
+}
+
+TEST(SimCollision, FootprintPointVelocityOfARigidRotation) {
+  // Rotation about the origin at 1 rad/s: the point (2, 0) moves at (0, 2).
+  const std::vector<Vec2> a = carPose(2.0, 0.0, 0.0);
+  const double dt = 1e-4;
+  std::vector<Vec2> b;
+  for (const Vec2& v : a) b.emplace_back(std::cos(dt) * v.x() - std::sin(dt) * v.y(), std::sin(dt) * v.x() + std::cos(dt) * v.y());
+  const Vec2 u = footprintPointVelocity(a, b, Vec2(2.0 * std::cos(dt), 2.0 * std::sin(dt)), dt);
+  EXPECT_NEAR(u.x(), 0.0, 1e-3);
+  EXPECT_NEAR(u.y(), 2.0, 1e-3);
 }
 
 TEST(SimCollision, StaticContactAndClearance) {
