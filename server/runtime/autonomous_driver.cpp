@@ -61,7 +61,23 @@ Result<StoredMap> mapFromScenario(const std::string& file, nlohmann::json* info)
   if (!sc) return sc.error();
   if (sc->driver_type != "mapping")
     return makeError(ErrorCode::kInvalidArgument, file + ": map_from needs a scenario whose driver type is mapping");
-  const std::uint64_t h = fnv1a(readAll(sc->vehicle_file), fnv1a(readAll(sc->world_file), fnv1a(readAll(file))));
+  // The key hashes the scenario, world and vehicle files AND the running executable's identity
+  // (size + modification time of /proc/self/exe): a rebuilt binary (new SLAM / mapping code)
+  // re-maps instead of reusing a map made by older code.
+  std::string exe_id = "no-exe";
+  {
+    std::error_code ec;
+    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+      const auto size = std::filesystem::file_size(exe, ec);
+      const auto mtime = std::filesystem::last_write_time(exe, ec);
+      if (!ec)
+        exe_id = exe.string() + ":" + std::to_string(size) + ":" +
+                 std::to_string(mtime.time_since_epoch().count());
+    }
+  }
+  const std::uint64_t h =
+      fnv1a(exe_id, fnv1a(readAll(sc->vehicle_file), fnv1a(readAll(sc->world_file), fnv1a(readAll(file)))));
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   const std::string cache =

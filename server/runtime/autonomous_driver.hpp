@@ -8,7 +8,8 @@
 //                               the scenario start is the start pose in the map frame.
 //     map_from: <scenario>      a mapping scenario (driver type mapping) run once with its own seed,
 //                               its map cached in the temp directory under a name that hashes the
-//                               scenario, world and vehicle files (so an edited world re-maps).
+//                               scenario, world and vehicle files and the executable's path, size
+//                               and mtime (so an edited world or a rebuilt binary re-maps).
 //     mapping: {...}            a mapping phase IN THIS RUN: the block is a mapping driver block
 //                               (mapping_driver.hpp); the route is driven while mapping, the map is
 //                               saved (temp file) and reloaded, and the autonomous phase starts where
