@@ -4,6 +4,7 @@ add_library(bisnav_planning
   steering.cpp
   footprint_checker.cpp
   local_planner.cpp
+  disc_sweep.cpp
   rs_search.cpp
   cc_search.cpp
   cc_path.cpp

@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "navigation/planning/internal/disc_sweep.hpp"
 #include "navigation/planning/internal/rs_search.hpp"
 
 namespace bisnav::planning_internal {
@@ -54,10 +55,12 @@ struct Node {
   double f = 0.0;
   int parent = -1;
   int dir = 0;          // direction of the primitive that led here (0 at the root)
-  float target = 0.0f;  // primitive: kappa target
-  float sigma = 0.0f;   // primitive: sharpness
-  float length = 0.0f;  // primitive: length
-  float clear = 0.0f;   // footprint clearance at q
+  double target = 0.0;  // primitive: kappa target
+  double sigma = 0.0;   // primitive: sharpness
+  double length = 0.0;  // primitive: length (doubles: the lazy check and the reconstruction
+                        // integrate exactly the primitive the search generated)
+  float clear = 0.0f;   // footprint clearance at q (lower bound; valid once checked)
+  bool checked = true;  // the primitive from the parent was swept (lazily, when taken from open)
 };
 
 }  // namespace
@@ -175,37 +178,37 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
   // Integration step of the primitives (exact on arcs, Simpson on clothoid pieces); the footprint
   // checks are placed by the sweep's free motion, inside steps where needed, not at step ends.
   const double max_step = kIntegrationStep;
-  auto clearance = [&](const FlatConfig& q) { return lp.clearance(q); };  // certified (local_planner.hpp)
-  // Integrates one primitive with its footprint check; false on collision.
-  auto drive = [&](FlatConfig& q, int dir, double target, double sigma, double length, double* c_end) {
+  // Integrates one primitive from q with its certified footprint sweep (disc_sweep.hpp: `sw` holds
+  // the per-disc state at q); false on collision. *c_end: certified clearance lower bound at the end.
+  auto drive = [&](DiscSweep& sw, FlatConfig& q, int dir, double target, double sigma, double length, double* c_end) {
     const int n = substeps(length, max_step);
     const double ds = length / n;
-    double budget = 0.0;  // body motion certainly free from the last check (freeMotion)
     for (int i = 1; i <= n; ++i) {
       const FlatConfig q0 = q;
       const double k0 = q.kappa, k1 = towards(k0, target, sigma * ds);
       stepFlat(q, dir, k0, k1, ds);
-      const double motion = ds * (1.0 + lp.radius() * std::max(std::abs(k0), std::abs(k1))) + lp.shiftPerKappa() * std::abs(k1 - k0);
-      // Checks inside the step where the free motion runs out (poses from q0, not chained, so the
-      // integration stays bit-identical to the reconstruction), and at the primitive's end.
-      double done = 0.0;  // fraction of this step covered
-      while (budget < motion * (1.0 - done)) {
-        done = std::min(1.0, done + budget / motion);
+      // Checks inside the step where a disc's free motion runs out (poses from q0, not chained, so
+      // the integration stays bit-identical to the reconstruction).
+      const double a = ds + lp.shiftPerKappa() * std::abs(k1 - k0), b = ds * std::max(std::abs(k0), std::abs(k1));
+      const bool ok = sw.advance(a, b, [&](double f) {
         FlatConfig p = q0;
-        stepFlat(p, dir, k0, k0 + (k1 - k0) * done, ds * done);
-        budget = freeMotion(clearance(p), lp.margin());
-        if (budget < 0.0) return false;
-        if (done >= 1.0) break;
-      }
-      if (done < 1.0) budget -= motion * (1.0 - done);
-      if (i == n) {
-        const double c = clearance(q);
-        if (c < lp.margin()) return false;
-        *c_end = c;
-      }
+        stepFlat(p, dir, k0, k0 + (k1 - k0) * f, ds * f);
+        return p;
+      });
+      if (!ok) return false;
     }
+    // The primitive's end is a node: every disc certified above the margin there.
+    if (!sw.settle(q)) return false;
+    *c_end = sw.lowerBound();
     return true;  // tau is not wrapped: legs stay continuous (the lattice key wraps it)
   };
+  // The same integration without the sweep (bit-identical end state).
+  auto integrate = [&](FlatConfig& q, int dir, double target, double sigma, double length) {
+    const int n = substeps(length, max_step);
+    const double ds = length / n;
+    for (int i = 1; i <= n; ++i) stepFlat(q, dir, q.kappa, towards(q.kappa, target, sigma * ds), ds);
+  };
+  DiscSweep sweep_at_node(lp, lp.margin()), sweep(lp, lp.margin());
 
   const double rs_rho = o.rs_radius;
   auto heuristic = [&](const FlatConfig& q) {
@@ -254,7 +257,7 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
   Node root;
   root.q = start;
   root.f = o.heuristic_weight * heuristic(start);
-  root.clear = static_cast<float>(clearance(start));
+  root.clear = static_cast<float>(lp.clearance(start));
   nodes.push_back(root);
   open.push({root.f, 0});
   best[key(start, 0)] = 0.0;
@@ -285,13 +288,15 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
     while (!gopen.empty() && gtree.size() < static_cast<std::size_t>(o.goal_tree_nodes) && !hard_stop()) {
       const std::size_t i = static_cast<std::size_t>(gopen.top().second);
       gopen.pop();
+      if (!sweep_at_node.reset(gtree[i].q)) continue;
       for (int gd = 1; gd >= -1; gd -= 2) {
         if (gd > 0 && !o.allow_reverse) continue;  // arriving in reverse needs reverse
         for (const double t : tk) {
           const GoalNode par = gtree[i];
           FlatConfig q = par.q;
           double c_end = 0.0;
-          if (!drive(q, gd, t, o.sigma_max, tree_len, &c_end)) continue;
+          sweep.copyState(sweep_at_node);
+          if (!drive(sweep, q, gd, t, o.sigma_max, tree_len, &c_end)) continue;
           if (!seen.insert(keyAt(q, gd, tree_cell)).second) continue;
           double cost = tree_len * (gd > 0 ? o.reverse_factor : 1.0);
           if (par.gen_dir != 0 && par.gen_dir != gd) cost += o.cusp_penalty_m;
@@ -312,10 +317,26 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
   while (!open.empty() && expansions < o.max_expansions && !hard_stop()) {
     const auto [f, idx] = open.top();
     open.pop();
+    if (f > nodes[static_cast<std::size_t>(idx)].f + 1e-12) continue;  // stale entry
+    const std::uint64_t k = key(nodes[static_cast<std::size_t>(idx)].q, nodes[static_cast<std::size_t>(idx)].dir);
+    if (closed.count(k)) continue;
+    // Lazy collision check: a successor's primitive is swept only when the node is taken from
+    // the open list (most generated nodes never are). A blocked one frees its lattice cell.
+    if (!nodes[static_cast<std::size_t>(idx)].checked) {
+      Node& n = nodes[static_cast<std::size_t>(idx)];
+      const Node& par = nodes[static_cast<std::size_t>(n.parent)];
+      FlatConfig q = par.q;
+      double c_end = 0.0;
+      if (!sweep.reset(par.q) || !drive(sweep, q, n.dir, n.target, n.sigma, n.length, &c_end)) {
+        auto it = best.find(k);
+        if (it != best.end() && it->second >= n.g) best.erase(it);
+        continue;
+      }
+      n.clear = static_cast<float>(c_end);
+      n.checked = true;
+    }
+    closed.insert(k);
     const Node cur = nodes[static_cast<std::size_t>(idx)];
-    if (f > cur.f + 1e-12) continue;  // stale entry
-    const std::uint64_t k = key(cur.q, cur.dir);
-    if (!closed.insert(k).second) continue;
     ++expansions;
     // Analytic expansion: try the steering method to the goal, more often near it.
     // (Far from the goal a connection is costly and almost always blocked: only within range.)
@@ -353,8 +374,7 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
           // The fast rate only where it differs from the smooth one within this primitive.
           if (fast && dk <= o.sigma_smooth * len + 1e-9) continue;
           FlatConfig q = cur.q;
-          double c_end = 0.0;
-          if (!drive(q, dir, target, sigma, len, &c_end)) continue;
+          integrate(q, dir, target, sigma, len);  // checked when taken from the open list
           double cost = len * (dir < 0 ? o.reverse_factor : 1.0) * noise(q);
           if (cur.dir != 0 && cur.dir != dir) cost += o.cusp_penalty_m;
           if (fast) cost += o.sharp_penalty;  // the car slows down for it (speed profile)
@@ -366,15 +386,15 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
           if (!std::isfinite(hq)) continue;
           best[nk] = g;
           Node n;
+          n.checked = false;
           n.q = q;
           n.g = g;
           n.f = g + o.heuristic_weight * hq;
           n.parent = idx;
           n.dir = dir;
-          n.target = static_cast<float>(target);
-          n.sigma = static_cast<float>(sigma);
-          n.length = static_cast<float>(len);
-          n.clear = static_cast<float>(c_end);
+          n.target = target;
+          n.sigma = sigma;
+          n.length = len;
           nodes.push_back(n);
           open.push({n.f, static_cast<int>(nodes.size() - 1)});
         }

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "navigation/planning/internal/cc_search.hpp"
+#include "navigation/planning/internal/disc_sweep.hpp"
 #include "navigation/planning/internal/local_planner.hpp"
 #include "navigation/planning/internal/rs_search.hpp"
 #include "navigation/planning/cc_path.hpp"
@@ -150,6 +151,7 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   const std::size_t check_every = std::max<std::size_t>(
       1, static_cast<std::size_t>(lp.step() / (cc_sharp.step * (1.0 + lp.radius() * kmax))));
   int collided = 0;
+  planning_internal::DiscSweep sweep(lp, options_.safety_margin_m), word_sweep(lp, options_.safety_margin_m - kConnectSlack, 0.05);  // a filter: 5 cm floor
   // The steering method between two flat configurations: the curvature-continuous realisation of
   // the RS word (cc_path.hpp), smooth sharpness first, then the sharpest; when it does not converge
   // (near-straight words with a small lateral offset), the canonical-curve combination of §6.2,
@@ -162,7 +164,7 @@ PlanResult Planner::plan(const PlanRequest& req) const {
       for (const CurvatureSegment& c : word) if (c.dir < 0) return {};
     // Cheap filter first: the realisation stays within a few cm of its RS word, so a word that
     // collides with room to spare is not realised at all.
-    if (!planning_internal::wordValid(lp, a0, word, options_.safety_margin_m - kConnectSlack)) return {};
+    if (!planning_internal::wordValid(word_sweep, a0, word)) return {};
     double turning = 0.0;
     for (const CurvatureSegment& c : word) turning += std::abs(c.kappa) * c.length;
     for (int attempt = 0; attempt < 3; ++attempt) {
@@ -180,30 +182,19 @@ PlanResult Planner::plan(const PlanRequest& req) const {
         if (!options_.allow_reverse && local.direction() < 0) return {};
       }
       if (pts.empty()) continue;
-      // Certified sweep (local_planner.hpp): every pose between the checks clears the margin
-      // (poses between samples interpolated linearly: the samples are 1 cm apart).
-      bool free = true;
-      double budget = 0.0;
-      for (std::size_t k = 0; k < pts.size() && free; ++k) {
-        if (k == 0) {
-          budget = planning_internal::freeMotion(lp.clearance(pts[0].config()), options_.safety_margin_m);
-          free = budget >= 0.0;
-          continue;
-        }
+      // Certified sweep (disc_sweep.hpp): every pose between the checks clears the margin (poses
+      // between samples interpolated linearly: the samples are 1 cm apart).
+      bool free = sweep.reset(pts[0].config());
+      for (std::size_t k = 1; k < pts.size() && free; ++k) {
         const FlatPoint &p0 = pts[k - 1], &p1 = pts[k];
-        const double motion = (p1.s - p0.s) * (1.0 + lp.radius() * std::max(std::abs(p0.kappa), std::abs(p1.kappa))) +
-                              lp.shiftPerKappa() * std::abs(p1.kappa - p0.kappa);
-        double done = 0.0;
-        while (free && budget < motion * (1.0 - done)) {
-          done = std::min(1.0, done + budget / std::max(motion, 1e-12));
-          const FlatConfig q{p0.p.x() + done * (p1.p.x() - p0.p.x()), p0.p.y() + done * (p1.p.y() - p0.p.y()),
-                             p0.tau + done * angleDiff(p1.tau, p0.tau), p0.kappa + done * (p1.kappa - p0.kappa)};
-          budget = planning_internal::freeMotion(lp.clearance(q), options_.safety_margin_m);
-          free = budget >= 0.0;
-          if (done >= 1.0) break;
-        }
-        if (done < 1.0) budget -= motion * (1.0 - done);
+        const double ds = p1.s - p0.s;
+        free = sweep.advance(ds + lp.shiftPerKappa() * std::abs(p1.kappa - p0.kappa),
+                             ds * std::max(std::abs(p0.kappa), std::abs(p1.kappa)), [&](double f) {
+                               return FlatConfig{p0.p.x() + f * (p1.p.x() - p0.p.x()), p0.p.y() + f * (p1.p.y() - p0.p.y()),
+                                                 p0.tau + f * angleDiff(p1.tau, p0.tau), p0.kappa + f * (p1.kappa - p0.kappa)};
+                             });
       }
+      if (free) free = sweep.settle(pts.back().config());
       if (free) return pts;
       ++collided;
     }

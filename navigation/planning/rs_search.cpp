@@ -73,27 +73,19 @@ FlatConfig alongWord(const FlatConfig& a, const std::vector<CurvatureSegment>& w
   return q;
 }
 
-bool wordValid(const LocalPlanner& lp, const FlatConfig& a, const std::vector<CurvatureSegment>& word,
-               double min_clearance) {
-  // Checks every <= step of body motion, or later where the certified clearance allows it: a
-  // clearance c at one pose keeps every pose within c - min_clearance of body motion free.
+bool wordValid(DiscSweep& sw, const FlatConfig& a, const std::vector<CurvatureSegment>& word) {
+  // Certified per-disc sweep (disc_sweep.hpp) along each segment, at the segment's curvature.
   FlatConfig q = a;
-  double budget = 0.0;
+  q.kappa = word.empty() ? a.kappa : word.front().kappa;
+  if (!sw.reset(q)) return false;
   for (const CurvatureSegment& s : word) {
-    const double motion_per_m = 1.0 + lp.radius() * std::abs(s.kappa);
-    const double ds = lp.step() / motion_per_m;
-    const int n = std::max(1, static_cast<int>(std::ceil(s.length / ds)));
     const std::vector<CurvatureSegment> one{s};
-    for (int i = 1; i <= n; ++i) {
-      budget -= s.length / n * motion_per_m;
-      if (budget > 0.0 && !(i == n && &s == &word.back())) continue;
-      const double c = lp.clearance(alongWord(q, one, s.length * i / n));
-      if (c < min_clearance) return false;
-      budget = std::max(0.0, (c - min_clearance) / kFieldLipschitz);
-    }
-    q = alongWord(q, one, s.length);
+    const FlatConfig q0 = q;
+    if (!sw.advance(s.length, s.length * std::abs(s.kappa), [&](double f) { return alongWord(q0, one, s.length * f); }))
+      return false;
+    q = alongWord(q0, one, s.length);
   }
-  return true;
+  return sw.settle(q);
 }
 
 }  // namespace bisnav::planning_internal

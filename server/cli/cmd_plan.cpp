@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 
@@ -52,6 +53,14 @@ json resultJson(const PlanResult& r, bool samples) {
 Pose2 poseArg(const Args& a, const std::string& key) {
   const std::vector<double> v = a.numList(key, 3);
   return {v[0], v[1], v[2]};
+}
+
+// CPU time of this thread (ms): on a loaded machine the wall time of a plan carries the other
+// processes' load; the CPU time does not.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 double median(std::vector<double> v) {
@@ -121,7 +130,7 @@ int runBench(int argc, char** argv) {
     }
   }
   json per = json::array();
-  std::vector<double> t_b, l_b, t_o, l_o;
+  std::vector<double> t_b, l_b, t_o, l_o, c_b, c_o;
   int solved_b = 0, solved_o = 0;
   double max_jump_b = 0.0, max_jump_o = 0.0;
   for (const Case& c : cases) {
@@ -133,22 +142,29 @@ int runBench(int argc, char** argv) {
       rq.start = {c.start.x, c.start.y, c.start.theta, 0.0, 0.0};
       rq.goal = c.goal;
       rq.seed = static_cast<std::uint64_t>(a.integer("seed", 1) + r);
+      const double cpu0 = threadCpuMs();
       const PlanResult b = planner.plan(rq);
+      const double cpu1 = threadCpuMs();
       PlanResult base;
       base.message = "baseline not run (--baseline none)";
       if (baseline == "ompl-rs") base = planReedsSheppBaseline(model, c.field, o, rq);
-      if (b.status == PlanStatus::kExact) { ++solved_b; t_b.push_back(b.time_ms); l_b.push_back(b.length_m); max_jump_b = std::max(max_jump_b, b.max_curvature_jump); }
-      if (base.status == PlanStatus::kExact) { ++solved_o; t_o.push_back(base.time_ms); l_o.push_back(base.length_m); max_jump_o = std::max(max_jump_o, base.max_curvature_jump); }
-      per.push_back({{"case", c.name}, {"run", r}, {"bisnav", resultJson(b, false)}, {"baseline", resultJson(base, false)}});
+      const double cpu2 = threadCpuMs();
+      if (b.status == PlanStatus::kExact) { ++solved_b; c_b.push_back(cpu1 - cpu0); t_b.push_back(b.time_ms); l_b.push_back(b.length_m); max_jump_b = std::max(max_jump_b, b.max_curvature_jump); }
+      if (base.status == PlanStatus::kExact) { ++solved_o; c_o.push_back(cpu2 - cpu1); t_o.push_back(base.time_ms); l_o.push_back(base.length_m); max_jump_o = std::max(max_jump_o, base.max_curvature_jump); }
+      json jb = resultJson(b, false), jo = resultJson(base, false);
+      jb["cpu_ms"] = cpu1 - cpu0;
+      jo["cpu_ms"] = cpu2 - cpu1;
+      per.push_back({{"case", c.name}, {"run", r}, {"bisnav", jb}, {"baseline", jo}});
     }
   }
   const double mt_b = median(t_b), mt_o = median(t_o), ml_b = median(l_b), ml_o = median(l_o);
+  const double mc_b = median(c_b), mc_o = median(c_o);
   json out{{"cases", per},
            {"summary",
             {{"cases", static_cast<int>(cases.size()) * runs}, {"solved", solved_b}, {"median_time_ms", mt_b},
-             {"median_length_m", ml_b}, {"max_curvature_jump", max_jump_b},
-             {"baseline", {{"name", "ompl-rs"}, {"solved", solved_o}, {"median_time_ms", mt_o}, {"median_length_m", ml_o}, {"max_curvature_jump", max_jump_o}}},
-             {"time_ratio", mt_o > 0 ? mt_b / mt_o : 0.0}, {"length_ratio", ml_o > 0 ? ml_b / ml_o : 0.0}}}};
+             {"median_length_m", ml_b}, {"max_curvature_jump", max_jump_b}, {"median_cpu_ms", mc_b},
+             {"baseline", {{"name", "ompl-rs"}, {"solved", solved_o}, {"median_time_ms", mt_o}, {"median_length_m", ml_o}, {"max_curvature_jump", max_jump_o}, {"median_cpu_ms", mc_o}}},
+             {"time_ratio", mt_o > 0 ? mt_b / mt_o : 0.0}, {"cpu_ratio", mc_o > 0 ? mc_b / mc_o : 0.0}, {"length_ratio", ml_o > 0 ? ml_b / ml_o : 0.0}}}};
   std::cout << out.dump(a.flag("json") ? -1 : 2) << "\n";
   return 0;
 }

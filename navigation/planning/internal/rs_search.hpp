@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "navigation/planning/cc_path.hpp"
+#include "navigation/planning/internal/disc_sweep.hpp"
 #include "navigation/planning/internal/local_planner.hpp"
 
 namespace bisnav::planning_internal {
@@ -17,9 +18,8 @@ std::vector<CurvatureSegment> rsWord(const FlatConfig& a, const FlatConfig& b, d
 FlatConfig alongWord(const FlatConfig& a, const std::vector<CurvatureSegment>& word, double t);
 double wordLength(const std::vector<CurvatureSegment>& word);
 
-// Validity of the RS word from a (footprint at the segment's curvature, checked every <= step of
-// body motion, or later where the certified clearance leaves room).
-bool wordValid(const LocalPlanner& lp, const FlatConfig& a, const std::vector<CurvatureSegment>& word,
-               double min_clearance);
+// Validity of the RS word from a (footprint at the segment's curvature), with the certified
+// per-disc sweep `sw` (its margin is the clearance required).
+bool wordValid(DiscSweep& sw, const FlatConfig& a, const std::vector<CurvatureSegment>& word);
 
 }  // namespace bisnav::planning_internal
