@@ -192,18 +192,30 @@ void AppImpl::searchAgain(std::optional<std::uint64_t> seed, MissionDone done) {
   enqueuePlan(goal, seed ? seed : std::optional<std::uint64_t>(last_seed_ + 1), std::move(done), true);
 }
 
-Result<http::MissionView> AppImpl::start() {
-  std::lock_guard lk(wf_mu_);
-  if (!wf_.allows(ev::Start{}) || !traj_) return conflictLocked(ev::Start{});
+double AppImpl::steerLagS() const {
+  if (cfg_.steer_lag_s >= 0.0) return cfg_.steer_lag_s;
+  return cfg_.vehicle == "sim" ? scenario_.sim.actuators.steer_tau : 0.0;
+}
+
+MissionRunnerOptions AppImpl::runnerOptions(const Pose2& goal) const {
   MissionRunnerOptions opt;
-  opt.goal = *wf_.snapshot().goal;
+  opt.goal = goal;
   opt.limits = limitTableFrom(model_->params().limits);
   opt.odometry_max_age_s = 4.0 * cfg_.control_period_s;
   opt.replan = cfg_.replan;
+  opt.flat_law.steer_lead_s = steerLagS();
+  return opt;
+}
+
+Result<http::MissionView> AppImpl::start() {
+  std::lock_guard lk(wf_mu_);
+  if (!wf_.allows(ev::Start{}) || !traj_) return conflictLocked(ev::Start{});
   PlannerCallback replan;
   if (cfg_.replan_enabled) replan = [this](const ReplanRequest& r) { postReplan(r); };
-  auto runner = std::make_shared<MissionRunner>(model_, std::make_unique<WorkerLocaliser>(*slam_), opt, sim_clock_,
-                                                std::move(replan));
+  auto runner = std::make_shared<MissionRunner>(model_, std::make_unique<WorkerLocaliser>(*slam_),
+                                                runnerOptions(*wf_.snapshot().goal), sim_clock_, std::move(replan));
+  // The static relief sees the map the path was planned on, never the replans' live overlays.
+  if (cfg_.static_relief && plan_field_) runner->setStaticMap(plan_field_);
   runner->offerTrajectory(traj_);
   replans_ = 0;
   last_replan_.reset();

@@ -183,6 +183,8 @@ class AppImpl final : public App, public http::ApiBackend {
 
   Result<std::shared_ptr<const DistanceField>> fieldForActiveMap();
   PlannerOptions plannerOptions() const;
+  MissionRunnerOptions runnerOptions(const Pose2& goal) const;
+  double steerLagS() const;  // control.actuator_lag.steer_s, or the simulated servo's steer_tau
   std::shared_ptr<http::PathSummary> summarise(const PlanResult& r, const Trajectory& traj, std::uint64_t seed);
   // Replanning: postReplan is the MissionRunner's PlannerCallback (control thread, never blocks);
   // runReplan runs on the planner worker; broadcastReplan sends the WS "replan" event.
@@ -243,6 +245,7 @@ class AppImpl final : public App, public http::ApiBackend {
   std::atomic<MissionState> mission_state_{MissionState::kIdle};
   std::shared_ptr<const http::PathSummary> path_;
   std::shared_ptr<const Trajectory> traj_;
+  std::shared_ptr<const DistanceField> plan_field_;  // the static map traj_ was first planned on (runner's static relief)
   std::uint64_t next_path_id_ = 1;
   std::uint64_t last_seed_ = 1;
 

@@ -37,6 +37,7 @@ PlannerOptions AppImpl::plannerOptions() const {
   PlannerOptions po;
   const auto& lim = scenario_.vehicle.limits;
   po.budget_s = cfg_.planner_budget_s;
+  po.safety_margin_m = cfg_.planner_safety_margin_m;
   po.dt = cfg_.control_period_s;
   po.v_max = lim.v_max * 0.5, po.v_reverse_max = lim.v_reverse_max * 0.5, po.a_max = lim.a_max * 0.5;
   po.j_max = lim.j_max, po.a_lat_max = lim.a_lat_max * 0.5, po.phi_rate_max = lim.phi_rate_max * 0.8;
@@ -112,6 +113,7 @@ void AppImpl::plannerLoop() {
         auto traj = std::make_shared<Trajectory>(r.trajectory);
         auto path = summarise(r, *traj, job->seed);
         traj_ = traj;
+        plan_field_ = *field;
         path_ = path;
         out = applyLocked(ev::PlanReady{path->path_id});
       }
@@ -165,8 +167,15 @@ void AppImpl::runReplan(const ReplanRequest& request) {
   }
   broadcastReplan(info);
   if (info.status == "dropped") return;
-  spdlog::info("replan {} ({}) from ({:.2f}, {:.2f}, {:.2f}) v {:.2f}", r.sequence, info.reason, r.from.x, r.from.y,
-               r.from.theta, r.from.v);
+  {
+    // What the car was doing when it asked: the operator's "why did it replan" in the log.
+    const TickTelemetry tt = runner->latestTelemetry();
+    std::string sectors;
+    for (int i = 0; i < tt.sector_count; ++i) sectors += fmt::format("{}{:.2f}/{:.2f}", i ? " " : "", tt.sectors_raw[static_cast<std::size_t>(i)], tt.sectors[static_cast<std::size_t>(i)]);
+    spdlog::info("replan {} ({}) from ({:.2f}, {:.2f}, {:.2f}) v {:.2f}; mode {}, desired ({:.2f}, {:.2f}) avoided ({:.2f}, {:.2f}); sectors raw/eff [{}]",
+                 r.sequence, info.reason, r.from.x, r.from.y, r.from.theta, r.from.v, controlModeName(tt.mode), tt.desired.v,
+                 tt.desired.phi, tt.avoided.v, tt.avoided.phi, sectors);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult pr;
   std::string fail;
@@ -213,8 +222,11 @@ void AppImpl::runReplan(const ReplanRequest& request) {
     }
     last_replan_ = info;
   }
-  spdlog::info("replan {}: {} in {:.0f} ms{}{}", r.sequence, info.status, info.planning_time * 1000.0,
-               info.message.empty() ? "" : ": ", info.message);
+  spdlog::info("replan {}: {} in {:.0f} ms{}{}{}", r.sequence, info.status, info.planning_time * 1000.0,
+               info.message.empty() ? "" : ": ", info.message,
+               pr.status == PlanStatus::kExact ? fmt::format(" (length {:.1f} m, {} cusps, starts {})", pr.length_m, pr.cusps,
+                                                             !pr.trajectory.samples.empty() && pr.trajectory.samples.front().direction < 0 ? "in reverse" : "forward")
+                                              : std::string());
   broadcastReplan(info);
 }
 

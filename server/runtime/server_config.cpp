@@ -51,10 +51,15 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.users_file = resolve(dir, "../var/bisnavd/users.json");
     }
     if (auto k = b.optional("control")) {
-      k->rejectUnknown({"period_s", "teleop_deadman_s", "realtime_priority"});
+      k->rejectUnknown({"period_s", "teleop_deadman_s", "realtime_priority", "actuator_lag", "static_relief"});
       c.control_period_s = k->number("period_s", c.control_period_s, 0.005, 0.5);
       c.teleop_deadman_s = k->number("teleop_deadman_s", c.teleop_deadman_s, 0.05, 2.0);
       c.control_rt_priority = k->integer("realtime_priority", c.control_rt_priority, 0, 99);
+      if (auto l = k->optional("actuator_lag")) {
+        l->rejectUnknown({"steer_s"});
+        c.steer_lag_s = l->number("steer_s", 0.0, 0.0, 2.0);
+      }
+      c.static_relief = k->boolean("static_relief", c.static_relief);
     }
     const YamlView be = b.child("backend");
     be.rejectUnknown({"type", "vehicle", "laser", "scenario", "can", "sick"});
@@ -94,8 +99,9 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.maps_dir = resolve(dir, "../var/bisnavd/maps");
     }
     if (auto p = b.optional("planner")) {
-      p->rejectUnknown({"budget_s", "nice", "replan"});
+      p->rejectUnknown({"budget_s", "safety_margin_m", "nice", "replan"});
       c.planner_budget_s = p->number("budget_s", c.planner_budget_s, 0.05, 60.0);
+      c.planner_safety_margin_m = p->number("safety_margin_m", c.planner_safety_margin_m, 0.0, 2.0);
       c.planner_nice = p->integer("nice", c.planner_nice, 0, 19);
       if (auto r = p->optional("replan")) {
         r->rejectUnknown({"enabled", "frozen_timeout_s", "blocked_timeout_s", "deviation_max_m", "end_timeout_s", "cooldown_s"});
