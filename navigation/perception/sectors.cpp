@@ -16,13 +16,24 @@ void computeSectorDistances(const LaserScan& scan, const SectorOptions& o, Secto
   out.count = std::clamp(o.sectors, 1, SectorDistances::kMaxSectors);
   std::fill(out.d.begin(), out.d.begin() + out.count, o.max_distance);
   const double yaw = scan.vehicle_from_laser.theta;
+  std::array<int, SectorDistances::kMaxSectors> beams{}, blinded{};
+  const double near = std::max(o.self_range, static_cast<double>(scan.range_min));
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    if (!scan.valid(i)) continue;
     const double r = scan.ranges[i];
-    if (r < o.self_range) continue;
     const int s = SectorDistances::sectorOf(wrapAngle(scan.angle(i) + yaw), o);
     if (s < 0) continue;
-    out.d[static_cast<std::size_t>(s)] = std::min(out.d[static_cast<std::size_t>(s)], r);
+    const auto k = static_cast<std::size_t>(s);
+    ++beams[k];
+    if (std::isfinite(r) && r >= 0.0 && r <= near) {
+      ++blinded[k];
+      continue;
+    }
+    if (!scan.valid(i) || r < o.self_range) continue;
+    out.d[k] = std::min(out.d[k], r);
+  }
+  for (int s = 0; s < out.count; ++s) {
+    const auto k = static_cast<std::size_t>(s);
+    if (beams[k] > 0 && static_cast<double>(blinded[k]) >= o.blind_fraction * static_cast<double>(beams[k])) out.d[k] = 0.0;
   }
 }
 

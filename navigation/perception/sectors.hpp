@@ -4,6 +4,12 @@
 // w = (fov_max - fov_min) / N, angles in the VEHICLE frame orientation (beam angle + the laser's yaw on
 // the body), counter-clockwise positive, 0 = straight ahead; distances are ranges from the laser origin.
 // Beams outside the field, and "no return" beams, contribute nothing; an empty sector reads max_distance.
+// Blinded sensor (issue 6, session 4): a finite return closer than self_range (or range_min) is the car
+// itself when it is a stray beam, but something pressed against the laser window when it covers a
+// sector: a sector where at least blind_fraction of the beams are such returns reads 0 m (blocked), so a
+// pedestrian standing against the bumper is never taken for free space (students001 seed 2, t = 72.9 s:
+// every beam read 0-0.02 m, the sectors read "free" and the car accelerated into the crowd).
+// blind_fraction > 1 disables the rule.
 // Allocation-free; the output is a fixed-capacity value.
 #include <array>
 #include <span>
@@ -18,6 +24,7 @@ struct SectorOptions {
   double fov_max = 1.5707963267948966;   // rad
   double max_distance = 10.0;            // m, value of an empty sector ("free")
   double self_range = 0.10;              // m, returns closer than this are the car itself
+  double blind_fraction = 0.5;           // of a sector's beams closer than self_range -> the sector reads 0
 };
 
 struct SectorDistances {

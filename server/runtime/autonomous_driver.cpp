@@ -166,6 +166,8 @@ class AutonomousDriver final : public ScenarioDriver {
       line["sectors"] = se;
       line["sectors_raw"] = sr;
       line["tracks"] = t.moving_tracks;
+      line["rear_clear"] = t.rear_clear_m >= 1e8 ? nlohmann::json(nullptr) : nlohmann::json(r4(t.rear_clear_m));
+      line["remembered"] = t.remembered_tracks;
       line["tick_us"] = std::round(t.tick_us);
       if (t.trajectory_id != 0 && t.trajectory_id != logged_trajectory_) {
         // The whole plan once per trajectory (t, y, dy, ddy, dddy, v, phi, kappa, dir), for analysis.
@@ -190,6 +192,7 @@ class AutonomousDriver final : public ScenarioDriver {
     m["static_relief"] = cfg_.static_relief;
     m["plan"] = plan_info_;
     m["replans_failed"] = replans_failed_;
+    m["replan_log"] = replan_log_;
     m["end_phase"] = phaseName();
     metrics_.write(m, runner_ ? runner_->replans() : 0, runner_ && runner_->arrived());
     if (runner_) {

@@ -70,6 +70,17 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
       selector_(options.selector),
       avoidance_(avoidanceFor(options.avoidance, options.limits, options.sectors)),
       tracker_(options.tracker),
+      blind_(options.blind_zone,
+             [&] {
+               double x = 0.0;
+               for (const Vec2& c : model_->params().footprint) x = std::min(x, c.x());
+               return x;
+             }(),
+             [&] {
+               double w = 0.0;
+               for (const Vec2& c : model_->params().footprint) w = std::max(w, std::fabs(c.y()));
+               return w;
+             }()),
       monitor_(options.replan),
       limiter_(options.limits),
       grid_(avoidance_.makeDisplayGrid()) {
@@ -151,12 +162,16 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     computeSectorDistances(*scan, opt_.sectors, sectors_raw_);
     if (static_map_) {
       relief_stats_ = computeRelievedSectorDistances(*scan, opt_.sectors, pose, *static_map_, opt_.static_relief, sectors_relieved_);
+      // A blinded sector (sectors.hpp: something against the laser window) stays blocked when relieved.
+      for (int k = 0; k < sectors_raw_.count; ++k)
+        if (sectors_raw_.d[static_cast<std::size_t>(k)] <= 0.0) sectors_relieved_.d[static_cast<std::size_t>(k)] = 0.0;
       removeMappedReturns(*scan, pose, *static_map_, opt_.static_relief, unmapped_scan_);
       tracker_.update(unmapped_scan_, pose);
     } else {
       tracker_.update(*scan, pose);
       sectors_relieved_ = sectors_raw_;
     }
+    blind_.observe(tracker_, now);
     vehicle_from_laser_ = scan->vehicle_from_laser;
   }
   // The avoidance input is chosen after the selector (step 6): relieved sectors only while the car is on
@@ -169,6 +184,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     std::copy(sectors_.d.begin(), sectors_.d.end(), tel_.sectors.begin());
     tel_.moving_tracks = prediction_.moving_tracks;
     tel_.min_ttc_s = prediction_.min_ttc_s;
+    tel_.remembered_tracks = blind_.remembered();
   };
   effectiveSectors(ControlMode::kTtb);  // raw until the selector has run (stop paths)
   std::copy(sectors_raw_.d.begin(), sectors_raw_.d.end(), tel_.sectors_raw.begin());
@@ -222,6 +238,9 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   if (opt_.use_avoidance) {
     const AvoidanceResult r = avoidance_.fuse(desired.v, desired.phi, sectors_.view());
     avoided = {r.v, r.phi};
+    // Reversing: nothing behind is in the laser's field; cap by the remembered tracks.
+    tel_.rear_clear_m = blind_.rearClearance(pose, now);
+    avoided.v = blind_.limitReverse(avoided.v, tel_.rear_clear_m);
     // Stop band: the sub-models scale V_d (mu_V = V_d sig(D)), so with a pedestrian at contact and a
     // high desired speed the argmax still creeps at ~0.05 m/s (a moving car at contact). Once the
     // avoidance has braked below avoidance_stop_speed, hold the car still.

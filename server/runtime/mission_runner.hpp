@@ -17,6 +17,8 @@
 // Avoidance input: raw sector ranges, or with setStaticMap() and while in flat mode (the car on the
 // plan the planner cleared) the returns the static map explains relieved (static_relief.hpp); the
 // tracker sees only unmapped returns; then the moving-obstacle prediction shortens the sectors.
+// Reversing (the laser looks forward only): the avoided speed is capped by the blind-zone guard
+// (blind_zone_guard.hpp) from the tracks seen before they left the laser's field.
 // Memory: every buffer is allocated in the constructor and start(); tick() does NOT allocate (checked
 // by tests/unit/control/mission_runner_alloc_test.cpp with a counting global operator new) as long as
 // the Localiser does not (OdometryLocaliser does not; a SLAM localiser allocates per scan - see
@@ -30,6 +32,7 @@
 #include <mutex>
 
 #include "navigation/avoidance/bayesian_avoidance.hpp"
+#include "navigation/avoidance/blind_zone_guard.hpp"
 #include "navigation/avoidance/static_relief.hpp"
 #include "navigation/control/command_limiter.hpp"
 #include "navigation/control/control_law_selector.hpp"
@@ -86,6 +89,7 @@ struct MissionRunnerOptions {
   StaticReliefOptions static_relief;   // used once setStaticMap() gave a map
   AvoidanceOptions avoidance;
   TrackerOptions tracker;
+  BlindZoneOptions blind_zone;         // reverse speed cap from remembered tracks (blind_zone_guard.hpp)
   SelectorOptions selector;
   FlatLawOptions flat_law = [] {
     FlatLawOptions o;
@@ -131,6 +135,8 @@ struct TickTelemetry {
   int scan_returns = 0, mapped_returns = 0;           // of the last scan (static relief)
   int moving_tracks = 0;
   double min_ttc_s = 1e9;
+  double rear_clear_m = 1e9;              // blind-zone guard: free distance behind the rear bumper
+  int remembered_tracks = 0;
   bool has_distribution = false;
   int dist_v = 0, dist_phi = 0;
   std::array<float, kMaxGrid> distribution{};
@@ -182,6 +188,7 @@ class MissionRunner {
   ControlLawSelector selector_;
   BayesianAvoidance avoidance_;
   MovingObstacleTracker tracker_;
+  BlindZoneGuard blind_;
   ReplanMonitor monitor_;
   CommandLimiter limiter_;
   DistributionGrid grid_;

@@ -42,6 +42,23 @@ TEST(Sectors, NearestRangePerSectorAndSideConvention) {
   EXPECT_EQ(d.d[1], 10.0);  // beyond max_distance reads max_distance
 }
 
+TEST(Sectors, ABlindedSectorReadsZero) {
+  // A pedestrian pressed against the laser window: every beam of sectors 3 and 4 (-22.5..+22.5 deg)
+  // returns 0..0.02 m. Those sectors are blocked, not free; a stray self-hit elsewhere is ignored.
+  auto s = frontScan();
+  for (int i = 180 - 45; i < 180 + 45; ++i) s.ranges[static_cast<std::size_t>(i)] = 0.01f * static_cast<float>(i % 3);
+  s.ranges[10] = 0.05f;
+  SectorDistances d;
+  computeSectorDistances(s, {}, d);
+  EXPECT_EQ(d.d[3], 0.0);
+  EXPECT_EQ(d.d[4], 0.0);
+  EXPECT_EQ(d.d[0], 10.0);
+  SectorOptions off;
+  off.blind_fraction = 2.0;  // the rule disabled: the blinded sectors read free (the former behaviour)
+  computeSectorDistances(s, off, d);
+  EXPECT_EQ(d.d[3], 10.0);
+}
+
 TEST(Sectors, LaserYawAndSectorCount) {
   auto s = frontScan();
   s.vehicle_from_laser = Pose2{1.5, 0.0, 0.2};

@@ -1,0 +1,67 @@
+#include "navigation/avoidance/blind_zone_guard.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bisnav {
+
+BlindZoneGuard::BlindZoneGuard(const BlindZoneOptions& options, double rear_x, double half_width)
+    : opt_(options), rear_x_(rear_x), half_width_(half_width) {
+  entries_.resize(static_cast<std::size_t>(std::max(1, opt_.capacity)));
+}
+
+void BlindZoneGuard::observe(const MovingObstacleTracker& tracker, double now) {
+  // Forget old sightings (compaction keeps the order; no allocation).
+  int w = 0;
+  for (int i = 0; i < count_; ++i) {
+    const Entry& e = entries_[static_cast<std::size_t>(i)];
+    if (now - e.seen <= opt_.memory_s) entries_[static_cast<std::size_t>(w++)] = e;
+  }
+  count_ = w;
+  for (int k = 0; k < tracker.trackCount(); ++k) {
+    const Track& t = tracker.track(k);
+    if (!tracker.isConfirmed(t) || t.missed > 0) continue;  // refreshed only when matched in this scan
+    int slot = -1;
+    for (int i = 0; i < count_; ++i)
+      if (entries_[static_cast<std::size_t>(i)].id == t.id) slot = i;
+    if (slot < 0) {
+      if (count_ < static_cast<int>(entries_.size())) {
+        slot = count_++;
+      } else {  // full: replace the oldest sighting
+        slot = 0;
+        for (int i = 1; i < count_; ++i)
+          if (entries_[static_cast<std::size_t>(i)].seen < entries_[static_cast<std::size_t>(slot)].seen) slot = i;
+      }
+    }
+    entries_[static_cast<std::size_t>(slot)] = {t.id, t.position, t.velocity, t.stamp};
+  }
+}
+
+double BlindZoneGuard::rearClearance(const Pose2& map_from_vehicle, double now) const {
+  if (!opt_.enabled) return kFree;
+  const Pose2 vehicle_from_map = map_from_vehicle.inverse();
+  double best = kFree;
+  for (int i = 0; i < count_; ++i) {
+    const Entry& e = entries_[static_cast<std::size_t>(i)];
+    const double age = std::max(0.0, now - e.seen);
+    const Vec2 q_map = e.position + e.velocity * std::min(age, opt_.horizon_s);
+    const double rho = opt_.radius + std::min(opt_.max_spread, opt_.spread_mps * age);
+    const Vec2 q = vehicle_from_map * q_map;
+    if (q.x() - rho > rear_x_) continue;                                  // not behind the rear bumper
+    if (std::fabs(q.y()) > half_width_ + opt_.lateral_margin + rho) continue;  // outside the corridor
+    best = std::min(best, std::max(0.0, rear_x_ - q.x() - rho));
+  }
+  return best;
+}
+
+double BlindZoneGuard::limitReverse(double v, double clearance) const {
+  if (!opt_.enabled || v >= 0.0 || clearance >= kFree) return v;
+  const double room = clearance - opt_.stop_distance;
+  if (room <= 0.0) return 0.0;
+  // v^2 / (2 a) + v tau = room  ->  v = a (-tau + sqrt(tau^2 + 2 room / a)).
+  const double a = opt_.decel, tau = opt_.lag_s;
+  const double cap = a * (-tau + std::sqrt(tau * tau + 2.0 * room / a));
+  return std::max(v, -cap);
+}
+
+}  // namespace bisnav

@@ -1,0 +1,70 @@
+#pragma once
+// Blind-zone guard for reversing (issue 6, session 4; a design addition beyond the paper). The
+// CyCab's only laser looks forward (180 deg on the front bumper), so the Bayesian avoidance (paper §3)
+// knows nothing behind the car: a plan that reverses through a crowd was driven blind (students001,
+// aggressive, citr_front: most at-fault contacts were the rear bumper at ~0.47 m/s in reverse).
+//
+// The guard remembers the moving-obstacle tracker's confirmed tracks (pedestrians, moving or
+// standing; map frame) for memory_s after they were last seen, so a pedestrian who walked out of the
+// laser's field beside or behind the car is still accounted for. For a reversing car it predicts each
+// remembered obstacle at constant velocity (for at most horizon_s since it was seen) with an
+// uncertainty radius radius + spread_mps * age, and returns the free distance behind the rear bumper
+// in the car's corridor (half width + lateral_margin + the radius). limitReverse() caps the reverse
+// speed so that the car can stop within that distance: |v| <= the root of
+// v^2 / (2 decel) + v lag_s = clearance - stop_distance (0 at or below stop_distance).
+// Forward motion is not limited (the laser and the avoidance cover the front).
+// Fixed capacity (options.capacity, allocated at construction): observe() / rearClearance() never
+// allocate. Frames: map (memory), vehicle R frame (corridor). Not thread-safe (control loop).
+#include <cstdint>
+#include <vector>
+
+#include "navigation/core/pose2.hpp"
+#include "navigation/perception/tracks.hpp"
+
+namespace bisnav {
+
+struct BlindZoneOptions {
+  bool enabled = true;
+  double memory_s = 8.0;        // s, a track not seen for longer is forgotten
+  double horizon_s = 2.0;       // s, constant-velocity prediction at most this far from the last sighting
+  double radius = 0.3;          // m, pedestrian radius
+  double spread_mps = 0.3;      // m/s, growth of the uncertainty radius with the age of the sighting
+  double max_spread = 1.0;      // m, cap of that growth
+  double lateral_margin = 0.2;  // m, beyond the car's half width
+  double decel = 0.5;           // m/s^2, comfortable braking assumed for the cap
+  double lag_s = 0.4;           // s, actuator + detection latency assumed for the cap
+  double stop_distance = 0.3;   // m, clearance kept when stopped
+  int capacity = 128;           // remembered tracks
+};
+
+class BlindZoneGuard {
+ public:
+  // rear_x: x of the rear bumper in the R frame (< 0); half_width: m.
+  BlindZoneGuard(const BlindZoneOptions& options, double rear_x, double half_width);
+
+  // After each tracker update: remember / refresh every confirmed track (last seen = track.stamp).
+  void observe(const MovingObstacleTracker& tracker, double now);
+  // Free distance (m) behind the rear bumper along the car's axis to the nearest remembered obstacle
+  // in the corridor; kFree when none.
+  double rearClearance(const Pose2& map_from_vehicle, double now) const;
+  // v (signed front speed) capped for the clearance when v < 0; forward speeds unchanged.
+  double limitReverse(double v, double clearance) const;
+  int remembered() const { return count_; }
+  const BlindZoneOptions& options() const { return opt_; }
+
+  static constexpr double kFree = 1e9;
+
+ private:
+  struct Entry {
+    std::uint32_t id = 0;
+    Vec2 position = Vec2::Zero();
+    Vec2 velocity = Vec2::Zero();
+    double seen = 0.0;
+  };
+  BlindZoneOptions opt_;
+  double rear_x_, half_width_;
+  std::vector<Entry> entries_;  // capacity options.capacity
+  int count_ = 0;
+};
+
+}  // namespace bisnav

@@ -1,0 +1,82 @@
+// Blind-zone guard (reverse speed cap from remembered tracks): a pedestrian seen ahead is still
+// accounted for once the car faces away from it; the cap stops the car before it; forward speeds and
+// pedestrians outside the corridor are not limited; sightings are forgotten after memory_s.
+#include "navigation/avoidance/blind_zone_guard.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace bisnav {
+namespace {
+
+// A scan of a disc of radius 0.25 m at p (laser = vehicle frame), nothing else.
+LaserScan scanWithDisc(const Vec2& p, double stamp) {
+  LaserScan s;
+  s.stamp = stamp;
+  s.angle_min = -M_PI / 2;
+  s.angle_increment = M_PI / 360;
+  s.ranges.assign(361, std::nanf(""));
+  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
+    const double a = s.angle(i);
+    const Vec2 u(std::cos(a), std::sin(a));
+    const double b = u.dot(p), c = p.squaredNorm() - 0.0625;
+    const double disc = b * b - c;
+    if (disc >= 0 && b > 0) s.ranges[i] = static_cast<float>(b - std::sqrt(disc));
+  }
+  return s;
+}
+
+// The tracker and the guard after 1 s of a pedestrian standing at p (map = vehicle frame at the origin).
+struct Seen {
+  MovingObstacleTracker tracker;
+  BlindZoneGuard guard{BlindZoneOptions{}, -0.5, 0.6};
+  explicit Seen(const Vec2& p) {
+    for (int k = 0; k <= 10; ++k) {
+      tracker.update(scanWithDisc(p, 0.1 * k), Pose2{});
+      guard.observe(tracker, 0.1 * k);
+    }
+  }
+};
+
+TEST(BlindZoneGuard, RemembersAPedestrianNowBehindTheCar) {
+  Seen s(Vec2(3.0, 0.0));
+  ASSERT_EQ(s.guard.remembered(), 1);
+  // The car turned to face away (heading pi at the origin): the pedestrian is 3 m behind R.
+  const Pose2 turned{0.0, 0.0, M_PI};
+  const double c = s.guard.rearClearance(turned, 1.0);
+  // Tracked position ~ the disc's visible-surface centroid (a little nearer than 3 m); rear bumper at -0.5.
+  EXPECT_GT(c, 1.8);
+  EXPECT_LT(c, 2.3);
+  const double v = s.guard.limitReverse(-1.5, c);
+  EXPECT_LT(v, 0.0);
+  EXPECT_GT(v, -1.5);   // capped (about 1.1 m/s for 2 m)
+  EXPECT_EQ(s.guard.limitReverse(0.8, c), 0.8);  // forward: the laser's business
+  // The cap lets the car stop before the pedestrian: v^2/(2a) + v tau = c - stop_distance.
+  const BlindZoneOptions& o = s.guard.options();
+  EXPECT_NEAR(v * v / (2.0 * o.decel) - v * o.lag_s, c - o.stop_distance, 1e-9);
+  // Nearly touching: stop.
+  const Pose2 close{2.3, 0.0, M_PI};
+  EXPECT_EQ(s.guard.limitReverse(-0.5, s.guard.rearClearance(close, 1.0)), 0.0);
+}
+
+TEST(BlindZoneGuard, IgnoresPedestriansOutsideTheCorridorAndAhead) {
+  Seen side(Vec2(3.0, 2.5));  // 2.5 m to the side: outside 0.6 + 0.2 + 0.3
+  EXPECT_EQ(side.guard.rearClearance(Pose2{0.0, 0.0, M_PI}, 1.0), BlindZoneGuard::kFree);
+  Seen ahead(Vec2(3.0, 0.0));
+  EXPECT_EQ(ahead.guard.rearClearance(Pose2{}, 1.0), BlindZoneGuard::kFree);  // in front, not behind
+}
+
+TEST(BlindZoneGuard, ForgetsOldSightingsAndCanBeDisabled) {
+  Seen s(Vec2(3.0, 0.0));
+  MovingObstacleTracker empty;
+  s.guard.observe(empty, 1.0 + s.guard.options().memory_s + 0.1);
+  EXPECT_EQ(s.guard.remembered(), 0);
+  BlindZoneOptions off;
+  off.enabled = false;
+  BlindZoneGuard g(off, -0.5, 0.6);
+  EXPECT_EQ(g.limitReverse(-1.0, 0.0), -1.0);
+}
+
+}  // namespace
+}  // namespace bisnav
