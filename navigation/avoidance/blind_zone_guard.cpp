@@ -54,9 +54,29 @@ double BlindZoneGuard::rearClearance(const Pose2& map_from_vehicle, double now) 
   return best;
 }
 
-double BlindZoneGuard::limitReverse(double v, double clearance) const {
+double BlindZoneGuard::rearStaticClearance(const Pose2& map_from_vehicle, const DistanceField& field) const {
+  if (!opt_.enabled) return kFree;
+  double best = kFree;
+  const Vec2 back = map_from_vehicle * Vec2(-1.0, 0.0) - map_from_vehicle * Vec2(0.0, 0.0);  // unit, map frame
+  for (int j = 0; j < 5; ++j) {
+    const double y = -half_width_ + 0.5 * half_width_ * j;
+    const Vec2 p0 = map_from_vehicle * Vec2(rear_x_, y);
+    double s = 0.0;
+    for (int it = 0; it < 200 && s <= opt_.static_range_m; ++it) {
+      const double d = field.at(p0 + s * back);
+      if (d < opt_.static_hit_m) {
+        best = std::min(best, s);
+        break;
+      }
+      s += std::max(d - 0.5 * opt_.static_hit_m, 0.02);
+    }
+  }
+  return best;
+}
+
+double BlindZoneGuard::limitReverse(double v, double clearance, double stop_distance) const {
   if (!opt_.enabled || v >= 0.0 || clearance >= kFree) return v;
-  const double room = clearance - opt_.stop_distance;
+  const double room = clearance - stop_distance;
   if (room <= 0.0) return 0.0;
   // v^2 / (2 a) + v tau = room  ->  v = a (-tau + sqrt(tau^2 + 2 room / a)).
   const double a = opt_.decel, tau = opt_.lag_s;

@@ -12,12 +12,16 @@
 // in the car's corridor (half width + lateral_margin + the radius). limitReverse() caps the reverse
 // speed so that the car can stop within that distance: |v| <= the root of
 // v^2 / (2 decel) + v lag_s = clearance - stop_distance (0 at or below stop_distance).
+// With the static map (the plans' DistanceField) the parked cars / walls behind count too:
+// rearStaticClearance() marches rays back from 5 points of the rear bumper (sphere tracing on the
+// field) to the first point closer than static_hit_m to a mapped obstacle (up to static_range_m).
 // Forward motion is not limited (the laser and the avoidance cover the front).
 // Fixed capacity (options.capacity, allocated at construction): observe() / rearClearance() never
 // allocate. Frames: map (memory), vehicle R frame (corridor). Not thread-safe (control loop).
 #include <cstdint>
 #include <vector>
 
+#include "navigation/core/grid.hpp"
 #include "navigation/core/pose2.hpp"
 #include "navigation/perception/tracks.hpp"
 
@@ -35,6 +39,9 @@ struct BlindZoneOptions {
   double lag_s = 0.4;           // s, actuator + detection latency assumed for the cap
   double stop_distance = 0.3;   // m, clearance kept when stopped
   int capacity = 128;           // remembered tracks
+  double static_hit_m = 0.05;   // m, field distance that counts as touching a mapped obstacle
+  double static_range_m = 4.0;  // m, how far back the static march looks
+  double static_stop_distance = 0.08;  // m, kept to mapped obstacles (the plans keep their safety margin)
 };
 
 class BlindZoneGuard {
@@ -47,8 +54,11 @@ class BlindZoneGuard {
   // Free distance (m) behind the rear bumper along the car's axis to the nearest remembered obstacle
   // in the corridor; kFree when none.
   double rearClearance(const Pose2& map_from_vehicle, double now) const;
+  // Free distance (m) behind the rear bumper to the static map's obstacles; kFree beyond static_range_m.
+  double rearStaticClearance(const Pose2& map_from_vehicle, const DistanceField& field) const;
   // v (signed front speed) capped for the clearance when v < 0; forward speeds unchanged.
-  double limitReverse(double v, double clearance) const;
+  double limitReverse(double v, double clearance) const { return limitReverse(v, clearance, opt_.stop_distance); }
+  double limitReverse(double v, double clearance, double stop_distance) const;
   int remembered() const { return count_; }
   const BlindZoneOptions& options() const { return opt_; }
 

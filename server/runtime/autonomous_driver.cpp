@@ -40,6 +40,7 @@ struct AutoConfig {
   int attempts = 3;
   double steer_lag_s = 0.0;  // identified steering-servo time constant (flat law lead)
   double kappa_margin = 0.98;  // the planner default; lower = steering authority left for the feedback
+  double max_reverse_m = 10.0;  // a replan reversing farther is tried again forward-only (front laser only)
   double flat_pos = 1.0, flat_head = rad(15.0);
 };
 
@@ -266,6 +267,14 @@ class AutonomousDriver final : public ScenarioDriver {
     return po;
   }
 
+  static double reverseLength(const Trajectory& t) {
+    double len = 0.0;
+    for (std::size_t i = 1; i < t.samples.size(); ++i)
+      if (t.samples[i - 1].direction < 0)
+        len += std::hypot(t.samples[i].state.x - t.samples[i - 1].state.x, t.samples[i].state.y - t.samples[i - 1].state.y);
+    return len;
+  }
+
   Command tickPlanning(const DriverTickInput& in) {
     // Wait until the car stands still (after a mapping phase), then plan from the start.
     const double v = in.odometry.vRear();
@@ -351,22 +360,70 @@ class AutonomousDriver final : public ScenarioDriver {
     const GridGeometry& g = grid.geometry;
     for (std::size_t k = 0; k < grid.cells.size(); ++k)
       if (overlay_[k] >= 12) grid.cells[k] = OccupancyGrid::kOccupied;  // seen in >= 2 recent scans
-    // Never block the car's own place (a pedestrian next to it must not make the start invalid).
-    const double clear_r = 1.6;
-    for (int r = g.row(pose.y - clear_r); r <= g.row(pose.y + clear_r); ++r)
-      for (int c = g.col(pose.x - clear_r); c <= g.col(pose.x + clear_r); ++c)
-        if (g.contains(c, r) && (g.cellCentre(c, r) - Vec2(pose.x, pose.y)).norm() < clear_r &&
-            map_.obstacles.cells[g.index(c, r)] != OccupancyGrid::kOccupied)
-          grid.cells[g.index(c, r)] = map_.obstacles.cells[g.index(c, r)];
+    // Never block the car's own place (a pedestrian next to it must not make the start invalid): the
+    // recent-scan cells within the footprint grown by the safety margin + 0.4 m are not obstacles. (A
+    // 1.6 m disc around R left the front bumper's neighbourhood blocked: 'start in collision' for
+    // most replans in the crowds.)
+    double fx0 = 0.0, fx1 = 0.0, hw = 0.0;
+    for (const Vec2& c : model_->params().footprint) {
+      fx0 = std::min(fx0, c.x());
+      fx1 = std::max(fx1, c.x());
+      hw = std::max(hw, std::fabs(c.y()));
+    }
+    const double grow = cfg_.safety_margin + 0.4;
+    const double reach = std::max({-fx0, fx1, hw}) + grow;
+    auto clearAround = [&](const Pose2& at) {
+      const Pose2 vehicle_from_map = at.inverse();
+      for (int r = g.row(at.y - reach); r <= g.row(at.y + reach); ++r)
+        for (int c = g.col(at.x - reach); c <= g.col(at.x + reach); ++c) {
+          if (!g.contains(c, r) || map_.obstacles.cells[g.index(c, r)] == OccupancyGrid::kOccupied) continue;
+          const Vec2 q = vehicle_from_map * g.cellCentre(c, r);
+          if (q.x() >= fx0 - grow && q.x() <= fx1 + grow && std::fabs(q.y()) <= hw + grow)
+            grid.cells[g.index(c, r)] = map_.obstacles.cells[g.index(c, r)];
+        }
+    };
+    clearAround(pose);
+    // Nor the goal's place: a pedestrian standing there now made the goal invalid (INVALID_GOAL); the
+    // avoidance deals with whoever is still there on arrival.
+    clearAround(req.goal);
     auto field = std::make_shared<const DistanceField>(buildDistanceField(grid));
     const Planner planner(model_, field, plannerOptions());
     PlanRequest pr;
     pr.start = req.from;
     pr.goal = req.goal;
     pr.seed = seed_ + 7919u * req.sequence;
-    const PlanResult r = planner.plan(pr);
+    PlanResult r = planner.plan(pr);
+    if (r.status == PlanStatus::kInvalidStart && cfg_.safety_margin > 0.0) {
+      // The avoidance may leave the car closer to a mapped obstacle than the planner's margin: plan
+      // the way out with no margin rather than not at all (the avoidance keeps it off the obstacles).
+      PlannerOptions no_margin = plannerOptions();
+      no_margin.safety_margin_m = 0.0;
+      r = Planner(model_, field, no_margin).plan(pr);
+    }
+    // The only laser looks forward: a replan that reverses a long way drives blind (students001 seed 6:
+    // a 54.8 m all-reverse replan through the crowd, 18 rear contacts). Try forward-only first then;
+    // keep the reversing plan only when there is no forward one.
+    const double reverse_m = r.status == PlanStatus::kExact ? reverseLength(r.trajectory) : 0.0;
+    bool forward_only = false;
+    if (reverse_m > cfg_.max_reverse_m) {
+      PlannerOptions fo = plannerOptions();
+      fo.allow_reverse = false;
+      const Planner forward(model_, field, fo);
+      PlanResult f = forward.plan(pr);
+      if (f.status == PlanStatus::kExact) {
+        r = std::move(f);
+        forward_only = true;
+      } else {
+        // No forward way: do not reverse blind through the car park; fail this replan (the car holds
+        // its place under the avoidance, the monitor asks again after its cooldown).
+        r.status = PlanStatus::kNoPath;
+        r.message = "rejected: reverses " + std::to_string(reverse_m) + " m (front laser only) and no forward plan";
+      }
+    }
     nlohmann::json info = {{"t", req.t}, {"reason", std::string(replanReasonName(req.reason))},
-                           {"status", std::string(planStatusName(r.status))}, {"length_m", r.length_m}};
+                           {"reverse_m", reverse_m}, {"forward_only", forward_only},
+                           {"status", std::string(planStatusName(r.status))}, {"length_m", r.length_m},
+                           {"message", r.message}, {"from", {req.from.x, req.from.y, req.from.theta}}};
     replan_log_.push_back(info);
     if (r.status == PlanStatus::kExact) {
       ready_ = std::make_shared<Trajectory>(r.trajectory);
@@ -459,7 +516,8 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
     cfg.avoidance = b.boolean("avoidance", true);
     cfg.static_relief = b.boolean("static_relief", true);
     if (auto p = b.optional("planner")) {
-      p->rejectUnknown({"budget_s", "safety_margin", "attempts", "replan_latency_s", "kappa_margin"});
+      p->rejectUnknown({"budget_s", "safety_margin", "attempts", "replan_latency_s", "kappa_margin", "max_reverse_m"});
+      cfg.max_reverse_m = p->number("max_reverse_m", 10.0, 0.0, 1000.0);
       cfg.kappa_margin = p->number("kappa_margin", 0.98, 0.3, 0.98);
       cfg.budget_s = p->number("budget_s", 5.0, 0.05, 120.0);
       cfg.safety_margin = p->number("safety_margin", 0.15, 0.0, 2.0);

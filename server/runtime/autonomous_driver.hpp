@@ -20,7 +20,11 @@
 //     runner's ReplanMonitor) plan from the request's state on the map grid PLUS the cells hit by
 //     the recent scans (obstacles that appeared since the map was made) and are handed back after
 //     planner.replan_latency_s of simulated time; a failed replan clears the request so that the
-//     monitor can fire again after its cooldown.
+//     monitor can fire again after its cooldown. Replan policy (session 4): the recent-scan cells
+//     within the car's footprint grown by safety_margin + 0.4 m are not obstacles (the car's own
+//     place); a start closer to a mapped obstacle than safety_margin is planned with no margin; a
+//     replan reversing more than max_reverse_m is tried again forward-only and REJECTED when there is
+//     no forward plan (the only laser looks forward). Each replan is in the metrics' replan_log.
 //   Executing: MissionRunner every tick. Localisation "slam" (SlamLocaliser: GPF/EKF in
 //     localisation mode; its correction runs before the tick, outside the tick timing) or
 //     "odometry" (dead reckoning, for comparison). Goal reached = MissionRunner::arrived():
@@ -37,7 +41,7 @@
 //     filter: gpf                   # gpf | ekf (slam localiser)
 //     prediction: true              # moving-obstacle TTC prediction in the avoidance
 //     avoidance: true
-//     planner: {budget_s: 5, safety_margin: 0.15, attempts: 3, replan_latency_s: 0.5}
+//     planner: {budget_s: 5, safety_margin: 0.15, attempts: 3, replan_latency_s: 0.5, max_reverse_m: 10}
 //     selector: {flat_position_m: 1.0, flat_heading_deg: 15}
 // Metrics (addMetrics): reached, time_s, path_length_m, replans, replans_failed,
 //   mode_fraction {flat, ttb, frozen}, mode_switches, tracking {lateral_rms_m, lateral_max_m,

@@ -241,6 +241,11 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     // Reversing: nothing behind is in the laser's field; cap by the remembered tracks.
     tel_.rear_clear_m = blind_.rearClearance(pose, now);
     avoided.v = blind_.limitReverse(avoided.v, tel_.rear_clear_m);
+    if (static_map_ && avoided.v < 0.0) {
+      const double rs = blind_.rearStaticClearance(pose, *static_map_);
+      avoided.v = blind_.limitReverse(avoided.v, rs, blind_.options().static_stop_distance);
+      tel_.rear_clear_m = std::min(tel_.rear_clear_m, rs);
+    }
     // Stop band: the sub-models scale V_d (mu_V = V_d sig(D)), so with a pedestrian at contact and a
     // high desired speed the argmax still creeps at ~0.05 m/s (a moving car at contact). Once the
     // avoidance has braked below avoidance_stop_speed, hold the car still.

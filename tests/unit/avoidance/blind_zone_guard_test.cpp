@@ -78,5 +78,24 @@ TEST(BlindZoneGuard, ForgetsOldSightingsAndCanBeDisabled) {
   EXPECT_EQ(g.limitReverse(-1.0, 0.0), -1.0);
 }
 
+TEST(BlindZoneGuard, StaticMapBehindTheCar) {
+  // 20 m x 10 m field at 0.1 m, a wall x <= 1 m (distance = x - 1 for x > 1).
+  DistanceField f;
+  f.geometry.origin = Vec2(0.0, -5.0);
+  f.geometry.resolution = 0.1;
+  f.geometry.width = 200;
+  f.geometry.height = 100;
+  f.dist.resize(200 * 100);
+  for (int r = 0; r < 100; ++r)
+    for (int c = 0; c < 200; ++c) f.dist[static_cast<std::size_t>(r * 200 + c)] = static_cast<float>(std::max(0.0, (c + 0.5) * 0.1 - 1.0));
+  BlindZoneGuard g(BlindZoneOptions{}, -0.5, 0.6);
+  // R at x = 4 heading +x: the rear bumper at 3.5, the wall 2.5 m behind it.
+  EXPECT_NEAR(g.rearStaticClearance(Pose2{4.0, 0.0, 0.0}, f), 2.5, 0.06);
+  // Heading -x: the wall is ahead, behind is free (beyond static_range_m).
+  EXPECT_EQ(g.rearStaticClearance(Pose2{4.0, 0.0, M_PI}, f), BlindZoneGuard::kFree);
+  // 5 cm from the wall: stop, with the smaller static stop distance.
+  EXPECT_EQ(g.limitReverse(-0.3, g.rearStaticClearance(Pose2{1.55, 0.0, 0.0}, f), g.options().static_stop_distance), 0.0);
+}
+
 }  // namespace
 }  // namespace bisnav
