@@ -91,43 +91,50 @@ CoarseFree CoarseFree::build(const DistanceField& field, double disc_radius, dou
   return out;
 }
 
-HolonomicHeuristic::HolonomicHeuristic(const CoarseFree& cf, const Vec2& goal_h) : g_(cf.g) {
-  std::vector<std::uint8_t> free = cf.free;
-  d_.assign(free.size(), std::numeric_limits<float>::infinity());
+HolonomicHeuristic::HolonomicHeuristic(const CoarseFree& cf, const Vec2& goal_h) : g_(cf.g), free_(cf.free) {
+  d_.assign(free_.size(), std::numeric_limits<float>::infinity());
   const int gc = g_.col(goal_h.x()), gr = g_.row(goal_h.y());
   if (!g_.contains(gc, gr)) return;
-  using Item = std::pair<float, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   const int gi = static_cast<int>(g_.index(gc, gr));
-  free[gi] = 1;
+  free_[gi] = 1;
   d_[gi] = 0.0f;
-  open.push({0.0f, gi});
+  open_.push({0.0f, gi});
+}
+
+// Dijkstra from the goal, resumed on demand (lazy): runs until cell i is settled (its distance
+// <= the last distance taken from the queue) or the queue is empty (then i is unreachable).
+void HolonomicHeuristic::settle(int i) const {
   const float h = static_cast<float>(g_.resolution), hd = static_cast<float>(g_.resolution * std::sqrt(2.0));
-  while (!open.empty()) {
-    const auto [d, i] = open.top();
-    open.pop();
-    if (d > d_[i]) continue;
-    const int c = i % g_.width, r = i / g_.width;
+  while (!open_.empty() && !(d_[i] <= frontier_)) {
+    const auto [d, j] = open_.top();
+    open_.pop();
+    if (d > d_[j]) continue;
+    frontier_ = d;
+    const int c = j % g_.width, r = j / g_.width;
     for (int dr = -1; dr <= 1; ++dr)
       for (int dc = -1; dc <= 1; ++dc) {
         if (!dr && !dc) continue;
         const int nc = c + dc, nr = r + dr;
         if (!g_.contains(nc, nr)) continue;
         const int ni = static_cast<int>(g_.index(nc, nr));
-        if (!free[ni]) continue;
+        if (!free_[ni]) continue;
         const float nd = d + ((dr && dc) ? hd : h);
         if (nd < d_[ni]) {
           d_[ni] = nd;
-          open.push({nd, ni});
+          open_.push({nd, ni});
         }
       }
   }
+  if (open_.empty()) frontier_ = std::numeric_limits<float>::infinity();
 }
 
 double HolonomicHeuristic::at(const Vec2& p) const {
   const int c = g_.col(p.x()), r = g_.row(p.y());
   if (!g_.contains(c, r)) return kInf;
-  const float d = d_[g_.index(c, r)];
+  const int i = static_cast<int>(g_.index(c, r));
+  if (!free_[i]) return kInf;
+  if (!(d_[i] <= frontier_)) settle(i);
+  const float d = d_[i];
   return std::isfinite(d) ? d : kInf;
 }
 
@@ -178,35 +185,41 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
   // Integration step of the primitives (exact on arcs, Simpson on clothoid pieces); the footprint
   // checks are placed by the sweep's free motion, inside steps where needed, not at step ends.
   const double max_step = kIntegrationStep;
-  // Integrates one primitive from q with its certified footprint sweep (disc_sweep.hpp: `sw` holds
-  // the per-disc state at q); false on collision. *c_end: certified clearance lower bound at the end.
-  auto drive = [&](DiscSweep& sw, FlatConfig& q, int dir, double target, double sigma, double length, double* c_end) {
-    const int n = substeps(length, max_step);
-    const double ds = length / n;
-    for (int i = 1; i <= n; ++i) {
-      const FlatConfig q0 = q;
-      const double k0 = q.kappa, k1 = towards(k0, target, sigma * ds);
-      stepFlat(q, dir, k0, k1, ds);
-      // Checks inside the step where a disc's free motion runs out (poses from q0, not chained, so
-      // the integration stays bit-identical to the reconstruction).
-      const double a = ds + lp.shiftPerKappa() * std::abs(k1 - k0), b = ds * std::max(std::abs(k0), std::abs(k1));
-      const bool ok = sw.advance(a, b, [&](double f) {
-        FlatConfig p = q0;
-        stepFlat(p, dir, k0, k0 + (k1 - k0) * f, ds * f);
-        return p;
-      });
-      if (!ok) return false;
-    }
-    // The primitive's end is a node: every disc certified above the margin there.
-    if (!sw.settle(q)) return false;
-    *c_end = sw.lowerBound();
-    return true;  // tau is not wrapped: legs stay continuous (the lattice key wraps it)
-  };
-  // The same integration without the sweep (bit-identical end state).
+  // The primitive's integration without the sweep (the node's state; bit-identical to the
+  // reconstruction by samplePrimitive).
   auto integrate = [&](FlatConfig& q, int dir, double target, double sigma, double length) {
     const int n = substeps(length, max_step);
     const double ds = length / n;
     for (int i = 1; i <= n; ++i) stepFlat(q, dir, q.kappa, towards(q.kappa, target, sigma * ds), ds);
+  };
+  // Integrates one primitive from q with its certified footprint sweep (disc_sweep.hpp: `sw` holds
+  // the per-disc state at q); false on collision. *c_end: certified clearance lower bound at the end.
+  // Two sweep pieces, each with motion bounds uniform along it: the clothoid (kappa moving at
+  // sigma), then the arc; the check poses are integrated along it (steps <= max_step).
+  auto drive = [&](DiscSweep& sw, FlatConfig& q, int dir, double target, double sigma, double length, double* c_end) {
+    const double k0 = q.kappa;
+    FlatConfig cur = q;
+    double s_cur = 0.0;
+    auto at = [&](double s_t) {
+      while (s_cur < s_t - 1e-12) {
+        const double ds = std::min(max_step, s_t - s_cur);
+        stepFlat(cur, dir, cur.kappa, towards(cur.kappa, target, sigma * ds), ds);
+        s_cur += ds;
+      }
+      return cur;
+    };
+    const double s_c = std::min(length, std::abs(target - k0) / sigma);
+    const double k_c = towards(k0, target, sigma * s_c);
+    if (s_c > 0.0 && !sw.advance(s_c + lp.shiftPerKappa() * std::abs(k_c - k0), s_c * std::max(std::abs(k0), std::abs(k_c)),
+                                 [&](double f) { return at(f * s_c); }))
+      return false;
+    const double s_a = length - s_c;
+    if (s_a > 0.0 && !sw.advance(s_a, s_a * std::abs(k_c), [&](double f) { return at(s_c + f * s_a); })) return false;
+    integrate(q, dir, target, sigma, length);
+    // The primitive's end is a node: every disc certified above the margin there.
+    if (!sw.settle(q)) return false;
+    *c_end = sw.lowerBound();
+    return true;  // tau is not wrapped: legs stay continuous (the lattice key wraps it)
   };
   DiscSweep sweep_at_node(lp, lp.margin()), sweep(lp, lp.margin());
 
@@ -269,10 +282,10 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
     FlatConfig q;
     int parent = -1;
     int gen_dir = 0;  // direction the primitive was generated with (travel towards the goal: -gen_dir)
-    float target = 0.0f, sigma = 0.0f, length = 0.0f;
+    double target = 0.0, sigma = 0.0, length = 0.0;
     double g = 0.0;
   };
-  std::vector<GoalNode> gtree{GoalNode{goal, -1, 0, 0.0f, 0.0f, 0.0f, 0.0}};
+  std::vector<GoalNode> gtree{GoalNode{goal, -1, 0, 0.0, 0.0, 0.0, 0.0}};
   {
     // Pruned on a lattice finer than one tree primitive, so that a straight chain out of a slot
     // is not cut where two of its nodes share a search cell.
@@ -283,28 +296,38 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
     // Best-first towards the start (cost + straight-line distance to it), so the tree grows out of
     // a slot towards where the search comes from rather than filling the slot.
     auto toStart = [&](const FlatConfig& q) { return std::hypot(q.x - start.x, q.y - start.y); };
+    // Lazy like the search: a child is swept when taken from the open list (candidates keep
+    // their parent's index in gtree; gtree holds checked nodes only).
+    std::vector<GoalNode> cand;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> gopen;
-    gopen.push({toStart(goal), 0});
-    while (!gopen.empty() && gtree.size() < static_cast<std::size_t>(o.goal_tree_nodes) && !hard_stop()) {
-      const std::size_t i = static_cast<std::size_t>(gopen.top().second);
-      gopen.pop();
-      if (!sweep_at_node.reset(gtree[i].q)) continue;
+    auto expandTree = [&](std::size_t i) {
       for (int gd = 1; gd >= -1; gd -= 2) {
         if (gd > 0 && !o.allow_reverse) continue;  // arriving in reverse needs reverse
         for (const double t : tk) {
-          const GoalNode par = gtree[i];
+          const GoalNode& par = gtree[i];
           FlatConfig q = par.q;
-          double c_end = 0.0;
-          sweep.copyState(sweep_at_node);
-          if (!drive(sweep, q, gd, t, o.sigma_max, tree_len, &c_end)) continue;
-          if (!seen.insert(keyAt(q, gd, tree_cell)).second) continue;
+          integrate(q, gd, t, o.sigma_max, tree_len);
+          if (seen.count(keyAt(q, gd, tree_cell))) continue;
           double cost = tree_len * (gd > 0 ? o.reverse_factor : 1.0);
           if (par.gen_dir != 0 && par.gen_dir != gd) cost += o.cusp_penalty_m;
-          gtree.push_back(GoalNode{q, static_cast<int>(i), gd, static_cast<float>(t),
-                                   static_cast<float>(o.sigma_max), static_cast<float>(tree_len), par.g + cost});
-          gopen.push({par.g + cost + toStart(q), static_cast<int>(gtree.size() - 1)});
+          cand.push_back(GoalNode{q, static_cast<int>(i), gd, t, o.sigma_max, tree_len, par.g + cost});
+          gopen.push({par.g + cost + toStart(q), static_cast<int>(cand.size() - 1)});
         }
       }
+    };
+    expandTree(0);
+    while (!gopen.empty() && gtree.size() < static_cast<std::size_t>(o.goal_tree_nodes) && !hard_stop()) {
+      const GoalNode n = cand[static_cast<std::size_t>(gopen.top().second)];
+      gopen.pop();
+      const std::uint64_t nk = keyAt(n.q, n.gen_dir, tree_cell);
+      if (seen.count(nk)) continue;
+      const FlatConfig& pq = gtree[static_cast<std::size_t>(n.parent)].q;
+      FlatConfig q = pq;
+      double c_end = 0.0;
+      if (!sweep.reset(pq) || !drive(sweep, q, n.gen_dir, n.target, n.sigma, n.length, &c_end)) continue;
+      seen.insert(nk);
+      gtree.push_back(n);
+      expandTree(gtree.size() - 1);
     }
   }
   std::vector<int> targets_k0;  // connection targets, the goal first
@@ -353,7 +376,7 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
       const std::size_t tries = std::min<std::size_t>(cand.size(), 1 + static_cast<std::size_t>(o.goal_tree_tries));
       std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(tries), cand.end());
       for (std::size_t c = 0; c < tries && final_node < 0; ++c) {
-        std::vector<FlatPoint> leg = connect(cur.q, gtree[static_cast<std::size_t>(cand[c].second)].q);
+        std::vector<FlatPoint> leg = connect(cur.q, gtree[static_cast<std::size_t>(cand[c].second)].q, kInf);
         if (!leg.empty() && (o.allow_reverse || std::all_of(leg.begin(), leg.end(), [](const FlatPoint& p) { return p.dir > 0; }))) {
           final_leg = std::move(leg);
           final_node = idx;
@@ -470,19 +493,25 @@ void shortcutLegs(CcSearchResult& r, const ConnectFn& connect, const CcSearchOpt
   std::vector<FlatConfig> wps{r.waypoints.front()};
   std::vector<std::vector<FlatPoint>> legs;
   std::size_t i = 0;
+  // Early exit: after kMaxFailures connections in a row that do not shorten the chain, the rest
+  // rarely does (TPCAP: ~1 in 100 attempts succeeds once the search's chain is tight).
+  constexpr int kMaxFailures = 16;
+  int failures = 0;
   while (i < n) {
     bool replaced = false;
     // Farthest first, then halving the span: few connections per waypoint.
-    for (std::size_t span = n - i; span >= 2 && attempts > 0 && !hard_stop(); span = span * 3 / 4) {
+    for (std::size_t span = n - i; span >= 2 && attempts > 0 && failures < kMaxFailures && !hard_stop(); span = span * 3 / 4) {
       const std::size_t j = i + span;
       --attempts;
-      std::vector<FlatPoint> leg = connect(r.waypoints[i], r.waypoints[j]);
+      std::vector<FlatPoint> leg = connect(r.waypoints[i], r.waypoints[j], runCost(i, j) - 1e-6);
+      ++failures;
       if (leg.empty()) continue;
       if (legCost(leg, o) >= runCost(i, j) - 1e-6) continue;
       legs.push_back(std::move(leg));
       wps.push_back(r.waypoints[j]);
       i = j;
       replaced = true;
+      failures = 0;
       break;
     }
     if (!replaced) {

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "navigation/planning/internal/cc_search.hpp"
@@ -45,6 +46,10 @@ Planner::~Planner() = default;
 
 namespace {
 
+constexpr double kNoCostBound = std::numeric_limits<double>::infinity();
+// Smoothing: a connection whose RS word costs more than max_cost / kWordCostFloor is not
+// realised (a filter: the CC realisation, measured, never costs less than its word).
+constexpr double kWordCostFloor = 1.0;
 constexpr double kConnectSlack = 0.02;  // m, how far a CC realisation may leave its RS word's sweep
 constexpr double kFlicMaxTurning = 1.0;  // rad, total |turning| of an RS word below which §6.2 curves are tried
 
@@ -152,55 +157,6 @@ PlanResult Planner::plan(const PlanRequest& req) const {
       1, static_cast<std::size_t>(lp.step() / (cc_sharp.step * (1.0 + lp.radius() * kmax))));
   int collided = 0;
   planning_internal::DiscSweep sweep(lp, options_.safety_margin_m), word_sweep(lp, options_.safety_margin_m - kConnectSlack, 0.05);  // a filter: 5 cm floor
-  // The steering method between two flat configurations: the curvature-continuous realisation of
-  // the RS word (cc_path.hpp), smooth sharpness first, then the sharpest; when it does not converge
-  // (near-straight words with a small lateral offset), the canonical-curve combination of §6.2,
-  // kept only when admissible. Endpoints exact; the result is footprint-checked.
-  auto connect = [&](const FlatConfig& a, const FlatConfig& b) -> std::vector<FlatPoint> {
-    FlatConfig a0 = a, b0 = b;
-    a0.kappa = b0.kappa = 0.0;
-    const std::vector<CurvatureSegment> word = planning_internal::rsWord(a0, b0, rho);
-    if (!options_.allow_reverse)
-      for (const CurvatureSegment& c : word) if (c.dir < 0) return {};
-    // Cheap filter first: the realisation stays within a few cm of its RS word, so a word that
-    // collides with room to spare is not realised at all.
-    if (!planning_internal::wordValid(word_sweep, a0, word)) return {};
-    double turning = 0.0;
-    for (const CurvatureSegment& c : word) turning += std::abs(c.kappa) * c.length;
-    for (int attempt = 0; attempt < 3; ++attempt) {
-      std::vector<FlatPoint> pts;
-      if (attempt == 0) pts = ccRealise(a, b, word, cc_smooth);
-      else if (attempt == 1) pts = ccRealise(a, b, word, cc_sharp);
-      else {
-        // The §6.2 curves serve the near-straight words the realisation misses; costly, so only those.
-        if (turning > kFlicMaxTurning) return {};
-        const FlatLocalPath local(a, b);
-        if (local.degenerate()) return {};
-        double regularity = 0.0;
-        pts = local.sample(cc_sharp.step, lp.radius(), &regularity);
-        if (!local.admissible(pts, regularity, kmax, cc_sharp.sigma_max)) return {};
-        if (!options_.allow_reverse && local.direction() < 0) return {};
-      }
-      if (pts.empty()) continue;
-      // Certified sweep (disc_sweep.hpp): every pose between the checks clears the margin (poses
-      // between samples interpolated linearly: the samples are 1 cm apart).
-      bool free = sweep.reset(pts[0].config());
-      for (std::size_t k = 1; k < pts.size() && free; ++k) {
-        const FlatPoint &p0 = pts[k - 1], &p1 = pts[k];
-        const double ds = p1.s - p0.s;
-        free = sweep.advance(ds + lp.shiftPerKappa() * std::abs(p1.kappa - p0.kappa),
-                             ds * std::max(std::abs(p0.kappa), std::abs(p1.kappa)), [&](double f) {
-                               return FlatConfig{p0.p.x() + f * (p1.p.x() - p0.p.x()), p0.p.y() + f * (p1.p.y() - p0.p.y()),
-                                                 p0.tau + f * angleDiff(p1.tau, p0.tau), p0.kappa + f * (p1.kappa - p0.kappa)};
-                             });
-      }
-      if (free) free = sweep.settle(pts.back().config());
-      if (free) return pts;
-      ++collided;
-    }
-    return {};
-  };
-
   planning_internal::CcSearchOptions so;
   so.sigma_max = lp.dkappaMax();
   so.sigma_smooth = sigma_smooth;
@@ -220,8 +176,82 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   so.max_expansions = options_.search_iterations;
   so.connect_range_m = std::max(8.0, 6.0 / kmax);
   so.cost_noise = req.seed == 1 ? 0.0 : 0.5;  // "search again": another seed, another path
+  // The steering method between two flat configurations: the curvature-continuous realisation of
+  // the RS word (cc_path.hpp), smooth sharpness first, then the sharpest; when it does not converge
+  // (near-straight words with a small lateral offset), the canonical-curve combination of §6.2,
+  // kept only when admissible. Endpoints exact; the result is footprint-checked.
+  // max_cost: a connection costing more (the search's cost terms) is of no use to the caller
+  // (smoothing): it is dropped before its sweep, and before its realisation when its RS word
+  // already costs that much.
+  auto connect = [&](const FlatConfig& a, const FlatConfig& b, double max_cost) -> std::vector<FlatPoint> {
+    FlatConfig a0 = a, b0 = b;
+    a0.kappa = b0.kappa = 0.0;
+    const std::vector<CurvatureSegment> word = planning_internal::rsWord(a0, b0, rho);
+    if (!options_.allow_reverse)
+      for (const CurvatureSegment& c : word) if (c.dir < 0) return {};
+    // Cost floors (smoothing only): the realisation costs at least its word (length, reverse,
+    // cusps; measured: never less on TPCAP / MovingAI), and the sharp one (attempt 1) one sharp
+    // transition more when its curvature has to change at all.
+    const bool bounded = std::isfinite(max_cost);
+    double word_cost = 0.0;
+    bool kappa_changes = false;
+    if (bounded) {
+      double k_prev = a.kappa;
+      for (std::size_t k = 0; k < word.size(); ++k) {
+        word_cost += word[k].length * (word[k].dir < 0 ? so.reverse_factor : 1.0);
+        if (k > 0 && word[k].dir != word[k - 1].dir) word_cost += so.cusp_penalty_m;
+        if (word[k].length > 1e-9 && std::abs(word[k].kappa - k_prev) > 1e-9) kappa_changes = true;
+        if (word[k].length > 1e-9) k_prev = word[k].kappa;
+      }
+      if (std::abs(b.kappa - k_prev) > 1e-9) kappa_changes = true;
+      if (kWordCostFloor * word_cost >= max_cost) return {};
+    }
+    // Cheap filter first: the realisation stays within a few cm of its RS word, so a word that
+    // collides with room to spare is not realised at all.
+    if (!planning_internal::wordValid(word_sweep, a0, word)) return {};
+    double turning = 0.0;
+    for (const CurvatureSegment& c : word) turning += std::abs(c.kappa) * c.length;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      std::vector<FlatPoint> pts;
+      if (attempt == 0) pts = ccRealise(a, b, word, cc_smooth);
+      else if (attempt == 1) {
+        if (bounded && kappa_changes && kWordCostFloor * word_cost + so.sharp_penalty >= max_cost) continue;
+        pts = ccRealise(a, b, word, cc_sharp);
+      } else {
+        // Smoothing does without them (costly to sample, they almost never shorten a chain).
+        if (bounded) return {};
+        // The §6.2 curves serve the near-straight words the realisation misses; costly, so only those.
+        if (turning > kFlicMaxTurning) return {};
+        const FlatLocalPath local(a, b);
+        if (local.degenerate()) return {};
+        double regularity = 0.0;
+        pts = local.sample(cc_sharp.step, lp.radius(), &regularity);
+        if (!local.admissible(pts, regularity, kmax, cc_sharp.sigma_max)) return {};
+        if (!options_.allow_reverse && local.direction() < 0) return {};
+      }
+      if (pts.empty()) continue;
+      if (std::isfinite(max_cost) && planning_internal::legCost(pts, so) >= max_cost) continue;
+      // Certified sweep (disc_sweep.hpp): every pose between the checks clears the margin (poses
+      // between samples interpolated linearly: the samples are 1 cm apart).
+      bool free = sweep.reset(pts[0].config());
+      for (std::size_t k = 1; k < pts.size() && free; ++k) {
+        const FlatPoint &p0 = pts[k - 1], &p1 = pts[k];
+        const double ds = p1.s - p0.s;
+        free = sweep.advance(ds + lp.shiftPerKappa() * std::abs(p1.kappa - p0.kappa),
+                             ds * std::max(std::abs(p0.kappa), std::abs(p1.kappa)), [&](double f) {
+                               return FlatConfig{p0.p.x() + f * (p1.p.x() - p0.p.x()), p0.p.y() + f * (p1.p.y() - p0.p.y()),
+                                                 p0.tau + f * angleDiff(p1.tau, p0.tau), p0.kappa + f * (p1.kappa - p0.kappa)};
+                             });
+      }
+      if (free) free = sweep.settle(pts.back().config());
+      if (free) return pts;
+      ++collided;
+    }
+    return {};
+  };
+
   planning_internal::CcSearchResult sr;
-  std::vector<FlatPoint> direct = connect(qs, qg);
+  std::vector<FlatPoint> direct = connect(qs, qg, kNoCostBound);
   if (!direct.empty()) {
     sr.waypoints = {qs, qg};
     sr.legs.push_back(std::move(direct));

@@ -75,14 +75,25 @@ FlatConfig alongWord(const FlatConfig& a, const std::vector<CurvatureSegment>& w
 
 bool wordValid(DiscSweep& sw, const FlatConfig& a, const std::vector<CurvatureSegment>& word) {
   // Certified per-disc sweep (disc_sweep.hpp) along each segment, at the segment's curvature.
+  // Quick reject first: poses every kQuick along the word with an obstacle surely inside the
+  // footprint (most words that fail go through an obstacle).
+  constexpr double kQuick = 0.25;  // m
+  const double total = wordLength(word);
+  for (int k = 1, n = static_cast<int>(total / kQuick); k <= n; ++k)
+    if (sw.surelyInside(alongWord(a, word, k * kQuick))) return false;
   FlatConfig q = a;
   q.kappa = word.empty() ? a.kappa : word.front().kappa;
   if (!sw.reset(q)) return false;
+  // Pieces of <= kPiece: a piece's bookkeeping visits every disc, a pose only those due in it.
+  constexpr double kPiece = 0.25;  // m
   for (const CurvatureSegment& s : word) {
     const std::vector<CurvatureSegment> one{s};
     const FlatConfig q0 = q;
-    if (!sw.advance(s.length, s.length * std::abs(s.kappa), [&](double f) { return alongWord(q0, one, s.length * f); }))
-      return false;
+    const int n = std::max(1, static_cast<int>(std::ceil(s.length / kPiece)));
+    for (int k = 0; k < n; ++k) {
+      const double s0 = s.length * k / n, l = s.length / n;
+      if (!sw.advance(l, l * std::abs(s.kappa), [&](double f) { return alongWord(q0, one, s0 + l * f); })) return false;
+    }
     q = alongWord(q0, one, s.length);
   }
   return sw.settle(q);

@@ -23,6 +23,7 @@
 // No OMPL type here (OMPL's RS distance is used inside the .cpp for the heuristic).
 #include <cstdint>
 #include <functional>
+#include <queue>
 #include <random>
 #include <string>
 #include <vector>
@@ -54,8 +55,8 @@ struct CcSearchOptions {
 };
 
 // The steering method used for the exact goal connection: a checked, curvature-continuous path from
-// a to b (s from 0), or empty.
-using ConnectFn = std::function<std::vector<FlatPoint>(const FlatConfig& a, const FlatConfig& b)>;
+// a to b (s from 0), or empty; also empty when it would cost max_cost or more (legCost; +inf: any).
+using ConnectFn = std::function<std::vector<FlatPoint>(const FlatConfig& a, const FlatConfig& b, double max_cost)>;
 
 struct CcSearchResult {
   std::vector<FlatConfig> waypoints;       // node configurations start .. last node, then the goal
@@ -77,6 +78,8 @@ struct CoarseFree {
 };
 
 // Holonomic distance-to-goal of H (step 1, Dijkstra, 8-connected); +inf where unreachable.
+// The Dijkstra runs lazily: at(p) resumes it until p's cell is settled, so a plan pays for the part
+// of the map its search looks at (values are exact either way). Not thread-safe (mutable state).
 class HolonomicHeuristic {
  public:
   HolonomicHeuristic(const CoarseFree& cf, const Vec2& goal_h);
@@ -84,8 +87,12 @@ class HolonomicHeuristic {
   bool reachable(const Vec2& p) const { return at(p) < 1e299; }
 
  private:
+  void settle(int i) const;
   GridGeometry g_;
-  std::vector<float> d_;
+  std::vector<std::uint8_t> free_;
+  mutable std::vector<float> d_;
+  mutable std::priority_queue<std::pair<float, int>, std::vector<std::pair<float, int>>, std::greater<>> open_;
+  mutable float frontier_ = -1.0f;  // last distance taken from the queue
 };
 
 // Samples a primitive from q: direction dir, kappa towards `kappa_target` at `sigma`, `length` m,

@@ -41,6 +41,10 @@ class DiscSweep {
   // Re-evaluates at q (the current point) the discs whose certified value fell below the margin
   // (those on the kSweepMinStep floor); after it lowerBound() >= margin. False on a collision.
   bool settle(const FlatConfig& q);
+  // True when an obstacle lies surely inside the footprint at q (one of a few discs inscribed along
+  // the car's long axis sees it, with 2 cells of slack): a cheap reject test for filters. Such a
+  // pose cannot be reached by a collision-free sweep from a free pose.
+  bool surelyInside(const FlatConfig& q) const;
   // Certified lower bound of the footprint clearance at the current point: min_i v_i - sqrt2 m_i.
   double lowerBound();
   long lookups() const { return lookups_; }
@@ -50,7 +54,13 @@ class DiscSweep {
  private:
   bool evaluate(const FlatConfig& q, double threshold);  // discs with budget left <= threshold
   // Free motion left to disc i before its next evaluation.
-  double left(std::size_t i) const { return std::max(min_step_, (val_[i] - margin_) / kFieldLipschitz) - moved_[i]; }
+  double left(std::size_t i) const { return budget_[i] - moved_[i]; }
+  // Records the value v of disc i at the current point.
+  void set(std::size_t i, double v) {
+    val_[i] = v;
+    budget_[i] = std::max(min_step_, (v - margin_) / kFieldLipschitz);
+    moved_[i] = 0.0;
+  }
   // Applies the motion of the fast path to every disc.
   void flush() {
     if (pend_a_ == 0.0 && pend_b_ == 0.0) return;
@@ -63,7 +73,11 @@ class DiscSweep {
   double margin_, min_step_, disc_r_;
   std::vector<double> bx_, by_, r_;  // disc centres (body frame, R origin), rotation radii
   std::vector<double> val_, moved_;  // value at the last evaluation, motion since
+  std::vector<double> budget_;       // free motion after the last evaluation
   std::vector<double> rate_, t_, e_;  // scratch of advance()
+  std::vector<Vec2> in_c_;            // inscribed discs: centres (body frame), radii less slack
+  std::vector<double> in_r_;
+  std::vector<int> cand_;
   double r_max_ = 0.0;
   double pend_a_ = 0.0, pend_b_ = 0.0;  // motion not yet applied to moved_ (fast path)
   double min_left_ = -1.0;              // min_i left(i) when pend = 0 (valid after advance)
@@ -81,22 +95,29 @@ bool DiscSweep::advance(double a, double b, ConfigAt&& config_at) {
   flush();
   ++slow_;
   const std::size_t n = val_.size();
-  // t_[i]: fraction of the piece where disc i runs out; e_[i]: where it was last evaluated.
+  // Candidates: the discs whose budget runs out within this piece; t_[i]: the fraction of the
+  // piece where it does; e_[i]: where disc i was last evaluated (0: before the piece).
+  cand_.clear();
   double next = 1.0;
   for (std::size_t i = 0; i < n; ++i) {
     rate_[i] = a + r_[i] * b;
     e_[i] = 0.0;
-    t_[i] = rate_[i] > 0.0 ? left(i) / rate_[i] : std::numeric_limits<double>::infinity();
+    const double l = left(i);
+    if (!(rate_[i] > 0.0) || l >= rate_[i]) continue;  // not due within this piece
+    t_[i] = l / rate_[i];
+    cand_.push_back(static_cast<int>(i));
     next = std::min(next, t_[i]);
   }
   while (next < 1.0) {
     const double f = std::max(0.0, next);
-    // Evaluate the discs that ran out, and those within kSweepMinStep of it (one pose for several).
+    // Evaluate the discs that ran out, and those within min_step of it (one pose for several).
     ++poses_;
     const Pose2 pose = lp_.poseOf(config_at(f));
     const double co = std::cos(pose.theta), si = std::sin(pose.theta);
     next = 1.0;
-    for (std::size_t i = 0; i < n; ++i) {
+    std::size_t keep = 0;
+    for (std::size_t c = 0; c < cand_.size(); ++c) {
+      const auto i = static_cast<std::size_t>(cand_[c]);
       if ((t_[i] - f) * rate_[i] <= min_step_) {
         ++lookups_;
         const double v = field_.at(Vec2(pose.x + co * bx_[i] - si * by_[i], pose.y + si * bx_[i] + co * by_[i])) - disc_r_;
@@ -104,13 +125,15 @@ bool DiscSweep::advance(double a, double b, ConfigAt&& config_at) {
           min_left_ = -1.0;  // state abandoned: the caller resets
           return false;
         }
-        val_[i] = v;
-        moved_[i] = 0.0;
+        set(i, v);
         e_[i] = f;
-        t_[i] = f + std::max(min_step_, (v - margin_) / kFieldLipschitz) / rate_[i];
+        t_[i] = f + budget_[i] / rate_[i];
+        if (t_[i] >= 1.0) continue;  // not due again within this piece
       }
+      cand_[keep++] = static_cast<int>(i);
       next = std::min(next, t_[i]);
     }
+    cand_.resize(keep);
   }
   min_left_ = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
