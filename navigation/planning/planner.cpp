@@ -281,9 +281,18 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   planning_internal::shortcutLegs(sr, connect, so, options_.smoothing_iterations, hardStop);
   if (cancelled()) return finish(PlanStatus::kCancelled, "planning cancelled");
   std::vector<FlatPoint> path = planning_internal::joinLegs(sr.legs);
+  // Guard: the exact footprint at every sample <= lp.step() of body motion apart. min_c = the
+  // minimum of the exact clearances; a sample whose certified lower bound (LocalPlanner::clearance:
+  // the exact value, or a bound from 3 circles when that clears the margin) is already >= the
+  // running minimum cannot lower it and needs no disc cover.
   double min_c = 1e300;
-  for (std::size_t k = 0; k < path.size(); k += check_every) min_c = std::min(min_c, lp.exactClearance(path[k].config()));
-  min_c = std::min(min_c, lp.exactClearance(path.back().config()));
+  auto guard = [&](const FlatConfig& q) {
+    const double c = lp.clearance(q);
+    if (c >= min_c) return;
+    min_c = std::min(min_c, c < options_.safety_margin_m ? c : lp.exactClearance(q));
+  };
+  for (std::size_t k = 0; k < path.size(); k += check_every) guard(path[k].config());
+  guard(path.back().config());
   if (min_c < options_.safety_margin_m)  // never: every leg was checked; kept as a guard
     return finish(PlanStatus::kNoPath, fmt("internal: path clearance %.3f m below the margin", min_c));
 

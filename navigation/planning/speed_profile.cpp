@@ -92,6 +92,19 @@ Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const Ve
   const double w = 2.2 * lim.a_max / lim.j_max;  // box width (s): |jerk| <= 2 a / w < j_max
   const int m = std::max(1, static_cast<int>(std::ceil(w / h))) | 1;
 
+  // Lower bounds over the steering range (sampled finely, 1e-3 relative slack) of |v_H| / |v_F|
+  // and of dkappa/dphi: a sample below both needs no steering kinematics in the checks.
+  double ratio_floor = 1e300, dk_floor = 1e300;
+  {
+    const double pm = model.params().limits.phi_max;
+    for (int i = 0; i <= 256; ++i) {
+      const double phi = -pm + 2.0 * pm * i / 256;
+      ratio_floor = std::min(ratio_floor, speedRatio(model, phi));
+      dk_floor = std::min(dk_floor, model.flat(phi).dkappa);
+    }
+    ratio_floor *= 1.0 - 1e-3;
+    dk_floor *= 1.0 - 1e-3;
+  }
   for (Segment& sg : segs) {
     const std::size_t n = sg.e - sg.b + 1;
     std::vector<double> vlim(n), phis(n);
@@ -151,14 +164,28 @@ Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const Ve
       for (std::size_t k = 1; k + 1 < v2.size(); ++k) a[k] = (v2[k + 1] - v2[k - 1]) / (2 * h);
       for (std::size_t k = 1; k + 1 < a.size(); ++k) j[k] = (a[k + 1] - a[k - 1]) / (2 * h);
       // Check every fine step against every limit.
+      // (kappa and dkappa/ds interpolated as interpolatePoint does, with a cursor since s[k] grows;
+      // the steering kinematics only where the cheap bounds over the steering range do not
+      // already clear the sample.)
       ok = true;
+      const double v_dir = sg.dir > 0 ? lim.v_max : lim.v_reverse_max;
+      std::size_t cur = sg.b;
       for (std::size_t k = 0; k < v2.size() && ok; ++k) {
         if (std::abs(a[k]) > lim.a_max || std::abs(j[k]) > lim.j_max) ok = false;
-        const FlatPoint f = interpolatePoint(path, sg.b, sg.e, path[sg.b].s + s[k]);
-        const double phi = model.phiFromKappa(f.kappa);
-        const double vmax = (sg.dir > 0 ? lim.v_max : lim.v_reverse_max) * speedRatio(model, phi);
-        if (v2[k] > vmax || v2[k] * v2[k] * std::abs(f.kappa) > lim.a_lat_max) ok = false;
-        if (v2[k] * std::abs(f.dkappa_ds) > lim.phi_rate_max * model.flat(phi).dkappa) ok = false;
+        const double sk = path[sg.b].s + s[k];
+        while (cur + 1 < sg.e && path[cur + 1].s <= sk) ++cur;
+        double kap = path[cur].kappa, dkds = path[cur].dkappa_ds;
+        if (sg.e > sg.b) {
+          const FlatPoint &A = path[cur], &B = path[cur + 1];
+          const double ds = B.s - A.s, u = ds > 1e-12 ? std::clamp((sk - A.s) / ds, 0.0, 1.0) : 0.0;
+          kap = A.kappa + u * (B.kappa - A.kappa);
+          dkds = A.dkappa_ds + u * (B.dkappa_ds - A.dkappa_ds);
+        }
+        if (v2[k] * v2[k] * std::abs(kap) > lim.a_lat_max) ok = false;
+        if (v2[k] <= v_dir * ratio_floor && v2[k] * std::abs(dkds) <= lim.phi_rate_max * dk_floor) continue;
+        const double phi = model.phiFromKappa(kap);
+        if (v2[k] > v_dir * speedRatio(model, phi)) ok = false;
+        if (v2[k] * std::abs(dkds) > lim.phi_rate_max * model.flat(phi).dkappa) ok = false;
       }
       sg.s = std::move(s);
       sg.v = std::move(v2);
