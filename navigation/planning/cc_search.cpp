@@ -61,6 +61,7 @@ struct Node {
                         // integrate exactly the primitive the search generated)
   float clear = 0.0f;   // footprint clearance at q (lower bound; valid once checked)
   bool checked = true;  // the primitive from the parent was swept (lazily, when taken from open)
+  bool h_full = true;   // f includes the Reeds-Shepp part of the heuristic (lazily, likewise)
 };
 
 }  // namespace
@@ -343,6 +344,16 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
     if (f > nodes[static_cast<std::size_t>(idx)].f + 1e-12) continue;  // stale entry
     const std::uint64_t k = key(nodes[static_cast<std::size_t>(idx)].q, nodes[static_cast<std::size_t>(idx)].dir);
     if (closed.count(k)) continue;
+    if (!nodes[static_cast<std::size_t>(idx)].h_full) {
+      Node& n = nodes[static_cast<std::size_t>(idx)];
+      n.h_full = true;
+      const double fh = n.g + o.heuristic_weight * heuristic(n.q);
+      if (fh > n.f + 1e-12) {
+        n.f = fh;
+        open.push({fh, idx});
+        continue;
+      }
+    }
     // Lazy collision check: a successor's primitive is swept only when the node is taken from
     // the open list (most generated nodes never are). A blocked one frees its lattice cell.
     if (!nodes[static_cast<std::size_t>(idx)].checked) {
@@ -405,11 +416,14 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
           const std::uint64_t nk = key(q, dir);
           auto it = best.find(nk);
           if (it != best.end() && it->second <= g) continue;
-          const double hq = heuristic(q);
+          // Lazy heuristic: the holonomic part now, the Reeds-Shepp part when the node is taken
+          // from the open list (it can only raise f: the node is then queued again).
+          const double hq = hol.at(Vec2(q.x, q.y));
           if (!std::isfinite(hq)) continue;
           best[nk] = g;
           Node n;
           n.checked = false;
+          n.h_full = false;
           n.q = q;
           n.g = g;
           n.f = g + o.heuristic_weight * hq;

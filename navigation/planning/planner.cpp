@@ -285,14 +285,26 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   // minimum of the exact clearances; a sample whose certified lower bound (LocalPlanner::clearance:
   // the exact value, or a bound from 3 circles when that clears the margin) is already >= the
   // running minimum cannot lower it and needs no disc cover.
-  double min_c = 1e300;
+  // Also free: the last exact value less sqrt2 x the body motion since (the field is
+  // sqrt2-Lipschitz, local_planner.hpp).
+  double min_c = 1e300, last_exact = -1e300, moved = 0.0;
   auto guard = [&](const FlatConfig& q) {
+    if (last_exact - planning_internal::kFieldLipschitz * moved >= min_c) return;
     const double c = lp.clearance(q);
     if (c >= min_c) return;
-    min_c = std::min(min_c, c < options_.safety_margin_m ? c : lp.exactClearance(q));
+    const double e = c < options_.safety_margin_m ? c : lp.exactClearance(q);
+    min_c = std::min(min_c, e);
+    last_exact = e;
+    moved = 0.0;
   };
-  for (std::size_t k = 0; k < path.size(); k += check_every) guard(path[k].config());
-  guard(path.back().config());
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    if (k > 0) {
+      const FlatPoint &p0 = path[k - 1], &p1 = path[k];
+      moved += std::abs(p1.s - p0.s) * (1.0 + lp.radius() * std::max(std::abs(p0.kappa), std::abs(p1.kappa))) +
+               lp.shiftPerKappa() * std::abs(p1.kappa - p0.kappa);
+    }
+    if (k % check_every == 0 || k + 1 == path.size()) guard(path[k].config());
+  }
   if (min_c < options_.safety_margin_m)  // never: every leg was checked; kept as a guard
     return finish(PlanStatus::kNoPath, fmt("internal: path clearance %.3f m below the margin", min_c));
 
