@@ -111,15 +111,34 @@ double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
 }
 
 // True when the clique is a mirror image (majority of well-conditioned triangles flipped).
+// A triangle is well conditioned when it has at least min_area AND its smallest height (twice the
+// area over the longest side) clears the position noise of its vertices (k_sigma sigmas +
+// tau_floor) in the scan and in the map: the orientation of (nearly) collinear points, e.g. a row
+// of reflectors along an aisle, is decided by the noise, and counting it rejected correct cliques
+// (carpark_slam_mapping: 189 scans with 3-6 reflectors of the middle aisle in view unmatched).
 bool isMirror(const std::vector<std::pair<int, int>>& cl, const std::vector<LandmarkObservation>& z,
-              const std::vector<MapLandmark>& map, double min_area) {
+              const std::vector<MapLandmark>& map, const AssociationOptions& opt) {
   const std::size_t n = cl.size();
   if (n < 3) return false;
   int agree = 0, disagree = 0;
+  auto height = [](const Vec2& a, const Vec2& b, const Vec2& c, double cross) {
+    const double longest = std::max({(b - a).norm(), (c - a).norm(), (c - b).norm(), 1e-9});
+    return std::abs(cross) / longest;
+  };
   auto test = [&](std::size_t i, std::size_t j, std::size_t k) {
-    const double oz = orient(z[cl[i].first].p, z[cl[j].first].p, z[cl[k].first].p);
-    const double om = orient(map[cl[i].second].p, map[cl[j].second].p, map[cl[k].second].p);
-    if (std::abs(oz) < 2 * min_area || std::abs(om) < 2 * min_area) return;
+    const auto& zi = z[cl[i].first];
+    const auto& zj = z[cl[j].first];
+    const auto& zk = z[cl[k].first];
+    const auto& mi = map[cl[i].second];
+    const auto& mj = map[cl[j].second];
+    const auto& mk = map[cl[k].second];
+    const double oz = orient(zi.p, zj.p, zk.p);
+    const double om = orient(mi.p, mj.p, mk.p);
+    if (std::abs(oz) < 2 * opt.min_triangle_area || std::abs(om) < 2 * opt.min_triangle_area) return;
+    const double var = variance(zi.cov) + variance(zj.cov) + variance(zk.cov) + variance(mi.cov) +
+                       variance(mj.cov) + variance(mk.cov);
+    const double tol = opt.k_sigma * std::sqrt(var) + opt.tau_floor;
+    if (height(zi.p, zj.p, zk.p, oz) < tol || height(mi.p, mj.p, mk.p, om) < tol) return;
     (oz * om > 0 ? agree : disagree)++;
   };
   if (n <= 10) {
@@ -212,7 +231,7 @@ AssociationResult associate(const std::vector<LandmarkObservation>& z, const std
     out.budget_exhausted = out.budget_exhausted || s.calls > opt.node_budget;
     clique.clear();
     for (int u : s.best) clique.push_back(nodes[static_cast<std::size_t>(u)]);
-    if (!isMirror(clique, z, map, opt.min_triangle_area)) break;
+    if (!isMirror(clique, z, map, opt)) break;
     out.mirror_rejected = true;
     for (int u : s.best) alive.reset(static_cast<std::size_t>(u));
     clique.clear();
