@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "navigation/planning/internal/disc_sweep.hpp"
 #include "navigation/planning/internal/rs_search.hpp"
 #include "tests/unit/planning/test_maps.hpp"
 
@@ -106,6 +107,60 @@ TEST(CcSearch, CertifiedClearanceNeverExceedsExactAndAgreesOnValidity) {
         EXPECT_LE(c, e + 1e-12);
         EXPECT_EQ(c >= 0.1, e >= 0.1) << x << " " << y << " " << t;
       }
+}
+
+TEST(CcSearch, DiscSweepIsCertifiedAgainstTheExactFootprint) {
+  // Arcs and clothoids driven past a pillar with the per-disc sweep (disc_sweep.hpp), compared with
+  // the exact footprint clearance sampled every millimetre along the same primitive: a sweep that
+  // passes never hides a pose below the margin by more than the kSweepMinStep floor allows
+  // (sqrt2 x half the floor), and one that fails really met a pose below the margin.
+  OccupancyGrid g = test::freeGrid(14, 10);
+  test::box(g, 6.5, 4.2, 7.3, 5.0);
+  auto model = VehicleModel::create(cycabDefaults()).value();
+  const auto f = test::field(g);
+  const double margin = 0.1;
+  const FootprintChecker chk(model, f, margin);
+  PlannerOptions o;
+  o.safety_margin_m = margin;
+  const LocalPlanner lp(*model, chk, o);
+  DiscSweep sw(lp, margin);
+  const double floor_dip = kFieldLipschitz * 0.5 * kSweepMinStep + 1e-9;
+  int passed = 0, failed = 0;
+  for (double y = 2.0; y <= 8.0; y += 0.3)
+    for (double k0 : {-0.3, 0.0, 0.3})
+      for (double target : {-0.4, 0.0, 0.4}) {
+        const FlatConfig q0{2.0, y, 0.1 * (y - 5.0), k0};
+        if (lp.exactClearance(q0) < margin) continue;
+        const double len = 6.0, sigma = 0.5;
+        // Sweep pieces 5 cm long (poses inside interpolated), exact samples every 2 mm.
+        const auto pts = samplePrimitive(q0, 1, target, sigma, len, 0.05, 0.05);
+        const auto fine = samplePrimitive(q0, 1, target, sigma, len, 0.05, 0.002);
+        ASSERT_TRUE(sw.reset(q0));
+        bool ok = true;
+        for (std::size_t i = 1; i < pts.size() && ok; ++i) {
+          const FlatPoint &a = pts[i - 1], &b = pts[i];
+          const double ds = b.s - a.s;
+          ok = sw.advance(ds + lp.shiftPerKappa() * std::abs(b.kappa - a.kappa), ds * std::max(std::abs(a.kappa), std::abs(b.kappa)),
+                          [&](double u) {
+                            return FlatConfig{a.p.x() + u * (b.p.x() - a.p.x()), a.p.y() + u * (b.p.y() - a.p.y()),
+                                              a.tau + u * (b.tau - a.tau), a.kappa + u * (b.kappa - a.kappa)};
+                          });
+        }
+        if (ok) ok = sw.settle(pts.back().config());
+        double min_exact = 1e300;
+        for (const FlatPoint& p : fine) min_exact = std::min(min_exact, lp.exactClearance(p.config()));
+        if (ok) {
+          ++passed;
+          EXPECT_GE(min_exact, margin - floor_dip) << "y " << y << " k0 " << k0 << " target " << target;
+          EXPECT_GE(sw.lowerBound(), margin);
+          EXPECT_LE(sw.lowerBound(), lp.exactClearance(pts.back().config()) + 1e-9);
+        } else {
+          ++failed;
+          EXPECT_LT(min_exact, margin + 1e-9) << "y " << y << " k0 " << k0 << " target " << target;
+        }
+      }
+  EXPECT_GT(passed, 20);
+  EXPECT_GT(failed, 20);
 }
 
 }  // namespace
