@@ -6,6 +6,7 @@ add_library(bisnav_slam STATIC
   odometry_prediction.cpp
   gpf.cpp
   gpf_projection.cpp
+  gpf_global.cpp
   ekf_slam.cpp
   slam_metrics.cpp
 )

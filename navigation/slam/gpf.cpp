@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Dense>
+
 #include "navigation/slam/odometry_prediction.hpp"
 #include "navigation/slam/rigid_fit.hpp"
 
@@ -24,6 +26,7 @@ void GeometricProjectionFilter::reset(const Pose2& p) {
   triplets_.clear();
   free_cons_.clear();
   next_id_ = 0;
+  global_lambda_ = 1e-4;
 }
 
 void GeometricProjectionFilter::predict(const Pose2& delta, const Eigen::Matrix3d& cov) {
@@ -71,6 +74,20 @@ void GeometricProjectionFilter::removeLandmark(int slot) {
 double GeometricProjectionFilter::landmarkVar(const Landmark& l) const {
   const double f = opt_.landmark_sigma_floor * opt_.landmark_sigma_floor;
   return l.obs_var_sum / std::max(1, l.seen) / std::max(1, l.seen) * 1.0 + f;
+}
+
+void GeometricProjectionFilter::fuseSighting(Landmark& l, const LandmarkObservation& z) {
+  const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
+  Eigen::Matrix2d R;
+  R << c, -s, s, c;
+  Eigen::Matrix<double, 2, 3> J;
+  J << 1, 0, -s * z.p.x() - c * z.p.y(), 0, 1, c * z.p.x() - s * z.p.y();
+  Eigen::Matrix2d C = R * z.cov * R.transpose() + J * cov_ * J.transpose();
+  C.diagonal().array() += 1e-10;
+  const Eigen::Matrix2d W = C.inverse();
+  l.s_info += W;
+  l.s_vec += W * (pose_ * z.p);
+  ++l.s_n;
 }
 
 std::vector<MapLandmark> GeometricProjectionFilter::candidates(std::vector<int>& slot_of_candidate) const {
@@ -166,6 +183,7 @@ SlamUpdateInfo GeometricProjectionFilter::update(const std::vector<LandmarkObser
       if (!clear) continue;
       const int id = opt_.use_ids ? obs[i].id : next_id_;
       slot_of_obs[i] = addLandmark(id, w, 0.5 * obs[i].cov.trace());
+      fuseSighting(lms_[static_cast<std::size_t>(slot_of_obs[i])], obs[i]);
       ++info.added;
     }
     // 4. Scalar filters on the pose-invariant quantities, then projection.
@@ -174,6 +192,7 @@ SlamUpdateInfo GeometricProjectionFilter::update(const std::vector<LandmarkObser
       if (slot_of_obs[i] >= 0) slots.push_back(slot_of_obs[i]);
     filterConstraints(slots, obs, slot_of_obs);
     project(slots);
+    relaxGlobal(opt_.global_iterations);
     // 5. Pose again, on the projected map.
     if (info.matched > 0) {
       Eigen::Matrix3d c2 = fit_cov;
@@ -191,6 +210,7 @@ SlamUpdateInfo GeometricProjectionFilter::update(const std::vector<LandmarkObser
     if (matched_before[i] && mapping) {
       ++l.seen;
       l.obs_var_sum += 0.5 * obs[i].cov.trace();
+      fuseSighting(l, obs[i]);
     }
     info.assigned[i] = l.id;
   }

@@ -11,13 +11,19 @@
 // (options.neighbours_pairs / neighbours_triplets) to bound the O(n^3) growth (§5 step 3).
 // After the scalar updates, X is projected onto the consistent manifold by Levenberg-Marquardt over
 // the landmarks seen in this scan (the others held fixed, which fixes the gauge; when none are
-// fixed, a weighted Procrustes re-anchors on the previous map, §5 step 4); the projected values then
-// overwrite the filtered means. The robot pose comes from the matched landmarks by a weighted rigid
+// fixed, a weighted Procrustes re-anchors on the previous map, §5 step 4), then
+// options.global_iterations damped Gauss-Newton iterations over the whole constraint graph
+// (warm-started, sparse) carry a loop closure's correction to the landmarks out of view. [DESIGN]
+// The filtered means are NOT overwritten with the projected values (options.overwrite_projected_means
+// restores the literal step 4): they are the measurement information the projection fits, so a
+// re-observation keeps pulling the map. The robot pose comes from the matched landmarks by a weighted rigid
 // fit (§5 step 5), [DESIGN] extended with the odometry prediction as a Gaussian prior so that 1-2
 // landmarks in view still correct it. Data association: correspondence-graph maximum clique
 // (correspondence.hpp). New landmarks start tentative; a tentative landmark that is missed
 // options.prune_misses times while in view is pruned with its constraints.
 #include <cstdint>
+
+#include <Eigen/Core>
 #include <unordered_map>
 #include <vector>
 
@@ -60,7 +66,11 @@ class GeometricProjectionFilter final : public LandmarkSlam {
     bool confirmed = false;
     bool alive = true;
     std::vector<std::uint32_t> constraints;  // indices into cons_
+    Eigen::Matrix2d s_info = Eigen::Matrix2d::Zero();  // sum of the sightings' information
+    Vec2 s_vec = Vec2::Zero();                          // sum of information * sighting
+    int s_n = 0;                                        // sightings fused
   };
+
   struct Constraint {
     int a = 0, b = 0, c = -1;  // landmark slots (c = -1 for a distance)
     double m = 0.0, v = 0.0;   // filtered mean and variance
@@ -70,9 +80,15 @@ class GeometricProjectionFilter final : public LandmarkSlam {
   int slotOf(int id) const;
   int addLandmark(int id, const Vec2& p, double var);
   void removeLandmark(int slot);
+  // Fuses the map-frame sighting pose_ * z (covariance: observation + pose) into l's sighting prior.
+  void fuseSighting(Landmark& l, const LandmarkObservation& z);
   void filterConstraints(const std::vector<int>& slots, const std::vector<LandmarkObservation>& obs,
                          const std::vector<int>& obs_of_slot);
   void project(const std::vector<int>& slots);
+  // Damped Gauss-Newton on every constrained landmark (gpf_global.cpp).
+  void relaxGlobal(int iterations);
+  // Residual of constraint c at the current X (m or rad); d r / d p of a, b, c into grad if non-null.
+  double residual(const Constraint& c, Vec2* grad) const;
   std::uint32_t newConstraint(int a, int b, int c, double m, double v);
   void rebuildConstraints();
   void kalman(std::uint32_t ci, double z, double r, bool angle);
@@ -89,6 +105,7 @@ class GeometricProjectionFilter final : public LandmarkSlam {
   std::unordered_map<std::uint64_t, std::uint32_t> triplets_;  // key(a,b,c) -> constraint
   std::vector<std::uint32_t> free_cons_;
   int next_id_ = 0;
+  double global_lambda_ = 1e-4;  // Levenberg-Marquardt damping of relaxGlobal, kept across updates
 };
 
 }  // namespace bisnav

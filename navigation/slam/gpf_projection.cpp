@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "navigation/slam/gpf.hpp"
+#include "navigation/slam/gpf_residual.hpp"
 #include "navigation/slam/rigid_fit.hpp"
 
 namespace bisnav {
@@ -18,10 +19,7 @@ std::uint64_t pairKey(int a, int b) {
 std::uint64_t tripletKey(int a, int b, int c) {
   return (static_cast<std::uint64_t>(a) << 42) | (static_cast<std::uint64_t>(b) << 21) | static_cast<std::uint64_t>(c);
 }
-double orientedAngle(const Vec2& pa, const Vec2& pb, const Vec2& pc) {
-  const Vec2 u = pb - pa, v = pc - pa;
-  return std::atan2(u.x() * v.y() - u.y() * v.x(), u.dot(v));
-}
+using gpf_detail::orientedAngle;
 
 }  // namespace
 
@@ -186,6 +184,21 @@ void GeometricProjectionFilter::project(const std::vector<int>& slots_in) {
         any_fixed = true;
     }
   if (cs.empty()) return;
+  // Sighting priors of the variables (see SlamOptions::sighting_prior): mean and the information
+  // of one average sighting. They also fix the gauge.
+  std::vector<Eigen::Matrix2d> prior_info;
+  std::vector<Vec2> prior_mean;
+  if (opt_.sighting_prior) {
+    prior_info.resize(static_cast<std::size_t>(nv), Eigen::Matrix2d::Zero());
+    prior_mean.resize(static_cast<std::size_t>(nv), Vec2::Zero());
+    for (int k = 0; k < nv; ++k) {
+      const Landmark& l = lms_[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])];
+      if (l.s_n <= 0) continue;
+      prior_mean[static_cast<std::size_t>(k)] = l.s_info.ldlt().solve(l.s_vec);
+      prior_info[static_cast<std::size_t>(k)] = l.s_info * (opt_.sighting_prior_weight / static_cast<double>(l.s_n));
+      any_fixed = true;
+    }
+  }
   std::vector<Vec2> before(static_cast<std::size_t>(nv));
   for (int k = 0; k < nv; ++k) before[static_cast<std::size_t>(k)] = lms_[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])].p;
 
@@ -196,11 +209,12 @@ void GeometricProjectionFilter::project(const std::vector<int>& slots_in) {
     double c2 = 0.0;
     for (std::uint32_t ci : cs) {
       const Constraint& c = cons_[ci];
-      const Vec2& pa = lms_[static_cast<std::size_t>(c.a)].p;
-      const Vec2& pb = lms_[static_cast<std::size_t>(c.b)].p;
-      const double r = c.c < 0 ? ((pa - pb).norm() - c.m)
-                               : angleDiff(orientedAngle(pa, pb, lms_[static_cast<std::size_t>(c.c)].p), c.m);
+      const double r = residual(c, nullptr);
       c2 += r * r / c.v;
+    }
+    for (std::size_t k = 0; k < prior_info.size(); ++k) {
+      const Vec2 d = lms_[static_cast<std::size_t>(slots[k])].p - prior_mean[k];
+      c2 += d.dot(prior_info[k] * d);
     }
     return c2;
   };
@@ -212,23 +226,7 @@ void GeometricProjectionFilter::project(const std::vector<int>& slots_in) {
       const Constraint& c = cons_[ci];
       const int idx[3] = {c.a, c.b, c.c};
       Vec2 grad[3] = {Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};
-      double r = 0.0;
-      const Vec2& pa = lms_[static_cast<std::size_t>(c.a)].p;
-      const Vec2& pb = lms_[static_cast<std::size_t>(c.b)].p;
-      if (c.c < 0) {
-        const Vec2 d = pa - pb;
-        const double dn = std::max(d.norm(), 1e-9);
-        r = dn - c.m;
-        grad[0] = d / dn;
-        grad[1] = -d / dn;
-      } else {
-        const Vec2& pc = lms_[static_cast<std::size_t>(c.c)].p;
-        const Vec2 u = pb - pa, v = pc - pa;
-        r = angleDiff(orientedAngle(pa, pb, pc), c.m);
-        grad[1] = Vec2(u.y(), -u.x()) / std::max(u.squaredNorm(), 1e-12);
-        grad[2] = Vec2(-v.y(), v.x()) / std::max(v.squaredNorm(), 1e-12);
-        grad[0] = -(grad[1] + grad[2]);
-      }
+      const double r = residual(c, grad);
       const double w = 1.0 / c.v;
       const int m = c.c < 0 ? 2 : 3;
       for (int p = 0; p < m; ++p) {
@@ -241,6 +239,11 @@ void GeometricProjectionFilter::project(const std::vector<int>& slots_in) {
           H.block<2, 2>(2 * vp, 2 * vq) += w * grad[p] * grad[q].transpose();
         }
       }
+    }
+    for (std::size_t k = 0; k < prior_info.size(); ++k) {
+      const Vec2 d = lms_[static_cast<std::size_t>(slots[k])].p - prior_mean[k];
+      g.segment<2>(2 * static_cast<int>(k)) += prior_info[k] * d;
+      H.block<2, 2>(2 * static_cast<int>(k), 2 * static_cast<int>(k)) += prior_info[k];
     }
     const double mu = 1e-3 * H.diagonal().mean() + 1e-12;
     H.diagonal().array() += mu;
@@ -267,7 +270,10 @@ void GeometricProjectionFilter::project(const std::vector<int>& slots_in) {
     const Pose2 T = procrustes(now, before, w);
     for (int k = 0; k < nv; ++k) lms_[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])].p = T * now[static_cast<std::size_t>(k)];
   }
-  // The projected, mutually consistent values replace the filtered means.
+  // Literal step 4 of the reconstruction (optional, off by default): the projected, mutually
+  // consistent values replace the filtered means. With it the means follow the map, the variances
+  // keep shrinking, and after a few sightings no measurement can move the map any more.
+  if (!opt_.overwrite_projected_means) return;
   for (std::uint32_t ci : cs) {
     Constraint& c = cons_[ci];
     const Vec2& pa = lms_[static_cast<std::size_t>(c.a)].p;
@@ -276,15 +282,18 @@ void GeometricProjectionFilter::project(const std::vector<int>& slots_in) {
   }
 }
 
+double GeometricProjectionFilter::residual(const Constraint& c, Vec2* grad) const {
+  const Vec2& pa = lms_[static_cast<std::size_t>(c.a)].p;
+  const Vec2& pb = lms_[static_cast<std::size_t>(c.b)].p;
+  return gpf_detail::constraintResidual(pa, pb, c.c < 0 ? nullptr : &lms_[static_cast<std::size_t>(c.c)].p, c.m,
+                                        grad);
+}
+
 double GeometricProjectionFilter::maxResidual() const {
   double mx = 0.0;
   for (const auto& c : cons_) {
     if (!c.alive) continue;
-    const Vec2& pa = lms_[static_cast<std::size_t>(c.a)].p;
-    const Vec2& pb = lms_[static_cast<std::size_t>(c.b)].p;
-    const double r = c.c < 0 ? ((pa - pb).norm() - c.m)
-                             : angleDiff(orientedAngle(pa, pb, lms_[static_cast<std::size_t>(c.c)].p), c.m);
-    mx = std::max(mx, std::abs(r) / std::sqrt(c.v));
+    mx = std::max(mx, std::abs(residual(c, nullptr)) / std::sqrt(c.v));
   }
   return mx;
 }

@@ -34,6 +34,24 @@ struct SlamOptions {
   int neighbours_pairs = 8;    // co-observed pair filters per landmark (nearest in the scan)
   int neighbours_triplets = 4; // triplets (angle at i) among this many nearest neighbours
   int projection_iterations = 10;
+  // Map correction over the WHOLE landmark graph (gpf_global.cpp): this many damped Gauss-Newton
+  // iterations per mapping update on all constrained landmarks, warm-started from the current map,
+  // so a loop closure's correction spreads over the loop within a few scans (0 = off: only the
+  // landmarks in view are projected, the rest of the map keeps its first-pass drift).
+  int global_iterations = 0;
+  // true = the paper reconstruction's step 4 literally: the constraint means are overwritten with the
+  // projected geometry. That freezes the map once the variances are small (see docs/map-building.md,
+  // fourth pass); false keeps the filtered means as the measurement information of the projection.
+  bool overwrite_projected_means = false;
+  // Sighting prior (gpf.cpp, gpf_projection.cpp): each landmark keeps the information-weighted mean
+  // of its map-frame sightings (pose * z, covariance = rotated observation covariance + the pose
+  // covariance of that scan through the Jacobian of pose * z); the in-view projection adds it as a
+  // prior with sighting_prior_weight x the information of ONE average sighting (consecutive
+  // sightings share the pose error, so their information is not summed; 0.25 measured better than
+  // 1 and 4 on carpark_slam_mapping seeds 1-5 and Victoria Park, docs/map-building.md). It fixes the directions the co-observed geometry
+  // leaves free (1-2 landmarks in view) at the best sightings instead of at the first one.
+  bool sighting_prior = true;
+  double sighting_prior_weight = 0.25;  // the prior's information = weight x one average sighting's
   double min_triplet_arm_m = 0.5;
   // Map landmark covariance floor (m, 1-sigma).
   double landmark_sigma_floor = 0.003;

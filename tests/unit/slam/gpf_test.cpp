@@ -60,6 +60,22 @@ TEST(Gpf, ConvergesOnSyntheticLoopWithUnknownIds) {
   EXPECT_LT(r.pos_err_max, 0.15);
   EXPECT_LT(r.heading_err_max, rad(2.0));
   EXPECT_LT(r.map_rms, 0.08);
+  // The map is the weighted least-squares fit of the filtered constraints (their means are not
+  // overwritten): every constraint within a few sigmas of the map geometry (2.8 measured).
+  EXPECT_LT(gpf.maxResidual(), 5.0);
+}
+
+TEST(Gpf, LiteralStepFourOverwritesTheMeans) {
+  // options.overwrite_projected_means: the reconstruction's step 4 as written (kept for comparison).
+  const auto lms = test::randomLandmarks(40, 40, 30, 3);
+  const auto steps = test::ellipseDrive(lms, 14, 9, 300, 15.0, 0.02, 0.03, 11);
+  SlamOptions o;
+  o.overwrite_projected_means = true;
+  o.sighting_prior = false;
+  GeometricProjectionFilter gpf(o);
+  const RunStats r = run(gpf, lms, steps);
+  EXPECT_EQ(r.wrong, 0u);
+  EXPECT_LT(r.map_rms, 0.08);
   EXPECT_LT(gpf.maxResidual(), 1e-3);  // the projected constraints are consistent
 }
 
