@@ -21,6 +21,8 @@ bisnavd:
     period_s: 0.05
     teleop_deadman_s: 0.2
     realtime_priority: 10            # SCHED_FIFO priority of the control thread (0 = off; falls back with a log line)
+    # actuator_lag: {steer_s: 0.1}   # steering-servo time constant the flat law leads (default: the simulator's steer_tau; 0 with can)
+    static_relief: true              # avoidance: returns the stored map explains count farther while on the plan (docs/execution.md)
   backend:
     vehicle: sim                     # sim | can   (can: drivers/can CanVehicle, docs/can.md)
     laser: sim                       # sim | sick  (sim needs vehicle: sim; sick: drivers/laser SickLaser, docs/laser.md)
@@ -31,6 +33,7 @@ bisnavd:
     directory: ../var/bisnavd/maps
   planner:
     budget_s: 2.0
+    safety_margin_m: 0.15            # clearance the planner keeps beyond the footprint
     nice: 10                         # the planner worker runs below the control thread
     replan:                          # MissionRunner ReplanMonitor triggers -> the planner worker
       enabled: true
@@ -39,5 +42,6 @@ bisnavd:
       deviation_max_m: 3
       end_timeout_s: 2
       cooldown_s: 3
+      people_margin_m: 1.0           # replans keep obstacles the stored map does not explain (people) this far (docs/bisnavd.md)
   log:
     level: info

@@ -19,9 +19,8 @@ ctest --test-dir build --output-on-failure -j "$JOBS" -LE e2e
 if [ -f tests/e2e/run.sh ]; then
   echo "== Browser end-to-end tests"
   if ! bash tests/e2e/run.sh "$ROOT/build"; then
-    # Known flaky step (docs/ui.md, "Known gaps"): "arrive" can fail when the car ends up trapped
-    # facing the parked row after swerving around the crowd (an execution gap, not the UI). The
-    # whole suite runs once more on a fresh server; a second failure fails the build.
+    # A browser run on a loaded 2-core machine can miss a timing window (docs/ui.md, "Known gaps"):
+    # the whole suite runs once more on a fresh server, logged; a second failure fails the build.
     echo "== Browser end-to-end tests FAILED; running the whole suite once more on a fresh server"
     bash tests/e2e/run.sh "$ROOT/build"
   fi

@@ -94,6 +94,7 @@ struct ReplanInfo {
   double planning_time = 0.0;  // s
   std::string path_id;         // the new path when switched
   std::string message;         // planner message when failed / dropped
+  double people_margin = 0.0;  // m, clearance kept from unexplained obstacles (people) by the last attempt
 };
 
 struct MissionView {

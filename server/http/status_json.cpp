@@ -30,7 +30,7 @@ Json poseJson(const Pose2& p) { return Json{{"x", finiteOr0(p.x)}, {"y", finiteO
 Json replanJson(const ReplanInfo& r) {
   return Json{{"sequence", r.sequence}, {"reason", r.reason}, {"status", r.status}, {"t", r.t},
               {"planningTime", r.planning_time}, {"pathId", r.path_id.empty() ? Json(nullptr) : Json(r.path_id)},
-              {"message", r.message}};
+              {"message", r.message}, {"peopleMarginM", r.people_margin}};
 }
 
 Json missionJson(const MissionView& m) {

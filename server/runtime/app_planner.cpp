@@ -182,15 +182,26 @@ void AppImpl::runReplan(const ReplanRequest& request) {
   if (auto field = fieldForActiveMap(); !field) {
     fail = field.error().message;
   } else {
-    const OccupancyGrid grid = withRecentObstacles(*grid_, recent_scans_.snapshot(), Pose2{r.from.x, r.from.y, r.from.theta});
-    auto live = std::make_shared<const DistanceField>(buildDistanceField(grid));
-    const Planner planner(model_, live, plannerOptions());
-    PlanRequest req;
-    req.start = r.from;
-    req.goal = r.goal;
-    req.seed = last_seed_ + 7919u * r.sequence;
-    req.cancel = &plan_cancel_;
-    pr = planner.plan(req);
+    // People first kept at the margin the avoidance passes them at; when the car already stands
+    // closer (invalid start) or no path keeps it, half of it, then only the footprint margin.
+    const auto scans = recent_scans_.snapshot();
+    const double full = cfg_.replan_people_margin_m;
+    for (const double margin : {full, 0.5 * full, 0.0}) {
+      RecentObstacleOptions ro;
+      ro.live_margin_m = margin;
+      const OccupancyGrid grid = withRecentObstacles(*grid_, scans, Pose2{r.from.x, r.from.y, r.from.theta}, ro, field->get());
+      auto live = std::make_shared<const DistanceField>(buildDistanceField(grid));
+      const Planner planner(model_, live, plannerOptions());
+      PlanRequest req;
+      req.start = r.from;
+      req.goal = r.goal;
+      req.seed = last_seed_ + 7919u * r.sequence;
+      req.cancel = &plan_cancel_;
+      pr = planner.plan(req);
+      info.people_margin = margin;
+      if (pr.status == PlanStatus::kExact || pr.status == PlanStatus::kCancelled || margin <= 0.0) break;
+      spdlog::info("replan {}: {} with people kept at {:.2f} m: {}", r.sequence, planStatusName(pr.status), margin, pr.message);
+    }
     if (pr.status != PlanStatus::kExact) fail = std::string(planStatusName(pr.status)) + ": " + pr.message;
   }
   info.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

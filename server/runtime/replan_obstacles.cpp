@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <utility>
 
 namespace bisnav {
 
@@ -28,7 +29,7 @@ void RecentScans::clear() {
 }
 
 OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans, const Pose2& car,
-                                  const RecentObstacleOptions& o) {
+                                  const RecentObstacleOptions& o, const DistanceField* stored_field) {
   OccupancyGrid grid = stored;
   const GridGeometry& g = grid.geometry;
   std::vector<std::uint8_t> hits(grid.cells.size(), 0);
@@ -50,13 +51,32 @@ OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector
     }
   }
   const double r2 = o.clear_radius_m * o.clear_radius_m;
+  std::vector<std::pair<int, int>> live;
   for (int r = 0; r < g.height; ++r) {
     for (int c = 0; c < g.width; ++c) {
       const std::size_t k = g.index(c, r);
       if (hits[k] < o.min_hits) continue;
-      const Vec2 d = g.cellCentre(c, r) - Vec2(car.x, car.y);
+      const Vec2 centre = g.cellCentre(c, r);
+      const Vec2 d = centre - Vec2(car.x, car.y);
       if (d.squaredNorm() < r2) continue;
       grid.cells[k] = OccupancyGrid::kOccupied;
+      if (o.live_margin_m > 0.0 && (!stored_field || stored_field->at(centre) > o.explained_m)) live.emplace_back(c, r);
+    }
+  }
+  // Grow the live cells by the margin (a disc of cells), outside the car's clear radius.
+  const int m = static_cast<int>(std::ceil(o.live_margin_m / g.resolution));
+  const double m2 = (o.live_margin_m / g.resolution) * (o.live_margin_m / g.resolution);
+  for (const auto& [c0, r0] : live) {
+    for (int dr = -m; dr <= m; ++dr) {
+      for (int dc = -m; dc <= m; ++dc) {
+        if (dc * dc + dr * dr > m2) continue;
+        const int c = c0 + dc, r = r0 + dr;
+        if (!g.contains(c, r)) continue;
+        const std::size_t k = g.index(c, r);
+        if (grid.cells[k] == OccupancyGrid::kOccupied) continue;
+        if ((g.cellCentre(c, r) - Vec2(car.x, car.y)).squaredNorm() < r2) continue;
+        grid.cells[k] = OccupancyGrid::kOccupied;
+      }
     }
   }
   return grid;

@@ -5,6 +5,11 @@
 // at least `min_hits` of the recent scans fall into it (one scan's spurious return does not block a
 // lane), except inside `clear_radius_m` around the car (a pedestrian next to the car must not make
 // the start invalid; stored obstacles there are kept).
+// Live margin (people): a seen cell that the stored map does not explain (farther than
+// `explained_m` from a stored obstacle, by `stored_field`) is a pedestrian or another newcomer; it is
+// grown by `live_margin_m`, so the replan keeps the clearance at which the Bayesian avoidance lets the
+// car pass (with only the footprint margin the plan would skim standing people and the avoidance
+// would hold the car still in front of them: the e2e trap, docs/bisnavd.md "Replanning").
 // RecentScans: a fixed ring of the newest scans with the map pose of R at each, written by the
 // control thread (pointer copies under a short priority-inheriting mutex, no allocation) and read
 // by the planner worker. Thread-safety: RecentScans is safe for one writer and many readers;
@@ -43,10 +48,14 @@ struct RecentObstacleOptions {
   int min_hits = 2;            // scans that must see a cell
   double max_range_m = 15.0;   // beams beyond are ignored (sparse, noisy)
   double clear_radius_m = 1.6; // around R
+  double live_margin_m = 0.0;  // growth of the unexplained (live) cells; 0 = none
+  double explained_m = 0.25;   // a seen cell this close to a stored obstacle is the stored obstacle
 };
 
 // The stored grid with the recently seen obstacles added (see above). `car`: R in the map frame.
+// `stored_field`: the distance field of `stored` (needed for live_margin_m > 0; nullptr = every seen
+// cell counts as live).
 OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans, const Pose2& car,
-                                  const RecentObstacleOptions& options = {});
+                                  const RecentObstacleOptions& options = {}, const DistanceField* stored_field = nullptr);
 
 }  // namespace bisnav

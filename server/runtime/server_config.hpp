@@ -66,6 +66,7 @@ struct ServerConfig {
   double planner_safety_margin_m = 0.15;  // extra clearance the planner keeps around the footprint
   bool replan_enabled = true;
   ReplanOptions replan;
+  double replan_people_margin_m = 1.0;  // replans keep this from obstacles the stored map does not explain
   std::string log_level = "info";
 };
 

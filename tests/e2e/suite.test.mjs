@@ -474,7 +474,7 @@ step('arrive', ['start with confirmation'], async () => {
   await page.waitForTimeout(500);
   await shot(page, 'arrived');
   assert.match(await page.getByTestId('events').textContent(), /Arrived/);
-}, 260000, 'known flaky (docs/ui.md "Flaky arrive step"): the car can end up trapped facing the parked row after swerving around the group; bisnavd lacks the static-map avoidance relief');
+}, 260000);
 
 step('STOP during execution stops the car (checked through GET /api/v1/state)', ['save the map'], async () => {
   const { page } = op;

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "navigation/mapping/distance_field.hpp"
+
 namespace bisnav {
 namespace {
 
@@ -54,6 +56,37 @@ TEST(ReplanObstacles, NothingIsAddedAroundTheCarNorBeyondTheRangeLimit) {
   OccupancyGrid stored = g;
   stored.cells[g.geometry.index(21, 50)] = OccupancyGrid::kOccupied;
   EXPECT_EQ(withRecentObstacles(stored, {}, car).cells[g.geometry.index(21, 50)], OccupancyGrid::kOccupied);
+}
+
+TEST(ReplanObstacles, UnexplainedCellsGrowByThePeopleMarginMappedOnesDoNot) {
+  // A pedestrian (unmapped) straight ahead at 5 m and a wall the stored map has, 5 m to the left
+  // (seen 0.1 m off its stored cell, as a localisation error would place it).
+  OccupancyGrid stored = freeGrid();
+  const GridGeometry& geo = stored.geometry;
+  for (int c = 0; c < geo.width; ++c) stored.cells[geo.index(c, geo.row(9.55))] = OccupancyGrid::kOccupied;
+  const DistanceField field = buildDistanceField(stored);
+  const Pose2 car{2.05, 5.05, 0.0};
+  auto scan = std::make_shared<LaserScan>();
+  scan->angle_min = 0.0;
+  scan->angle_increment = static_cast<float>(M_PI / 2.0);
+  scan->ranges = {5.0f, 4.4f};  // ahead: the person; left: the wall's return 0.1 m short
+  scan->vehicle_from_laser = Pose2{0.0, 0.0, 0.0};
+  const std::vector<ScanAt> scans{{scan, car}, {scan, car}};
+  RecentObstacleOptions o;
+  o.live_margin_m = 1.0;
+  const OccupancyGrid out = withRecentObstacles(stored, scans, car, o, &field);
+  const auto occ = [&](double x, double y) { return out.cells[geo.index(geo.col(x), geo.row(y))] == OccupancyGrid::kOccupied; };
+  EXPECT_TRUE(occ(7.05, 5.05));   // the person
+  EXPECT_TRUE(occ(6.15, 5.05));   // grown by the margin towards the car
+  EXPECT_TRUE(occ(7.05, 5.95));
+  EXPECT_FALSE(occ(5.85, 5.05));  // beyond the margin
+  EXPECT_TRUE(occ(2.05, 9.45));   // the wall's return is explained by the map: added, not grown
+  EXPECT_FALSE(occ(2.05, 8.95));
+  EXPECT_FALSE(occ(3.05, 5.05));  // the car's clear radius stays free
+  // Without the field (no way to tell the wall from a person) both grow; margin 0 = the old rule.
+  EXPECT_TRUE(withRecentObstacles(stored, scans, car, o).cells[geo.index(geo.col(2.05), geo.row(8.95))] == OccupancyGrid::kOccupied);
+  o.live_margin_m = 0.0;
+  EXPECT_FALSE(withRecentObstacles(stored, scans, car, o, &field).cells[geo.index(geo.col(6.15), geo.row(5.05))] == OccupancyGrid::kOccupied);
 }
 
 TEST(ReplanObstacles, RecentScansKeepsTheNewestInOrder) {
