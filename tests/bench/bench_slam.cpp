@@ -59,10 +59,10 @@ double percentile(std::vector<double> v, double q) {
 
 // Every update is timed on its own (thread CPU time, and wall time which on a shared machine also
 // contains waiting for a core); the p50/p99 of those are reported as counters (ms).
-void runUpdate(benchmark::State& state, SlamFilterType type) {
+void runUpdate(benchmark::State& state, SlamFilterType type, const SlamOptions& options = {}) {
   const auto lms = layout(120, 3);
   std::mt19937 rng(5);
-  auto slam = makeLandmarkSlam(type);
+  auto slam = makeLandmarkSlam(type, options);
   slam->reset({});
   // Warm-up: map everything from a few positions.
   Pose2 truth;
@@ -94,6 +94,14 @@ void runUpdate(benchmark::State& state, SlamFilterType type) {
 
 void BM_GpfUpdate(benchmark::State& s) { runUpdate(s, SlamFilterType::kGpf); }
 void BM_EkfUpdate(benchmark::State& s) { runUpdate(s, SlamFilterType::kEkf); }
+// The optional whole-map Gauss-Newton iteration per update (SlamOptions::global_iterations, off by
+// default), for its cost.
+void BM_GpfUpdateGlobal1(benchmark::State& s) {
+  SlamOptions o;
+  o.global_iterations = 1;
+  runUpdate(s, SlamFilterType::kGpf, o);
+}
+BENCHMARK(BM_GpfUpdateGlobal1)->Arg(50)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GpfUpdate)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EkfUpdate)->Arg(10)->Arg(50)->Unit(benchmark::kMillisecond);
 
