@@ -281,29 +281,39 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   planning_internal::shortcutLegs(sr, connect, so, options_.smoothing_iterations, hardStop);
   if (cancelled()) return finish(PlanStatus::kCancelled, "planning cancelled");
   std::vector<FlatPoint> path = planning_internal::joinLegs(sr.legs);
-  // Guard: the exact footprint at every sample <= lp.step() of body motion apart. min_c = the
-  // minimum of the exact clearances; a sample whose certified lower bound (LocalPlanner::clearance:
-  // the exact value, or a bound from 3 circles when that clears the margin) is already >= the
-  // running minimum cannot lower it and needs no disc cover.
-  // Also free: the last exact value less sqrt2 x the body motion since (the field is
-  // sqrt2-Lipschitz, local_planner.hpp).
-  double min_c = 1e300, last_exact = -1e300, moved = 0.0;
-  auto guard = [&](const FlatConfig& q) {
-    if (last_exact - planning_internal::kFieldLipschitz * moved >= min_c) return;
-    const double c = lp.clearance(q);
-    if (c >= min_c) return;
-    const double e = c < options_.safety_margin_m ? c : lp.exactClearance(q);
-    min_c = std::min(min_c, e);
-    last_exact = e;
-    moved = 0.0;
-  };
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    if (k > 0) {
-      const FlatPoint &p0 = path[k - 1], &p1 = path[k];
-      moved += std::abs(p1.s - p0.s) * (1.0 + lp.radius() * std::max(std::abs(p0.kappa), std::abs(p1.kappa))) +
-               lp.shiftPerKappa() * std::abs(p1.kappa - p0.kappa);
+  // Guard: the exact footprint (FootprintChecker's disc cover) at every sample <= lp.step() of body
+  // motion apart; min_c = the minimum of the exact clearances. Per disc, a look-up is skipped where
+  // its last exact value less sqrt2 x the body motion since (the field is sqrt2-Lipschitz,
+  // local_planner.hpp) is already >= the running minimum: such a disc cannot lower it, so min_c is
+  // exactly the minimum over all discs and samples.
+  double min_c = 1e300, moved = 0.0;
+  {
+    const std::vector<Vec2>& discs = checker_.discCentres();
+    const double disc_r = checker_.discRadius();
+    std::vector<double> last(discs.size(), -1e300), at_move(discs.size(), 0.0);
+    auto guard = [&](const FlatConfig& q) {
+      const Pose2 pose = lp.poseOf(q);
+      if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) {
+        min_c = std::min(min_c, -disc_r);  // as FootprintChecker::clearance
+        return;
+      }
+      const double co = std::cos(pose.theta), si = std::sin(pose.theta);
+      for (std::size_t i = 0; i < discs.size(); ++i) {
+        if (last[i] - planning_internal::kFieldLipschitz * (moved - at_move[i]) >= min_c) continue;
+        const Vec2& d = discs[i];
+        last[i] = field_->at(Vec2(pose.x + co * d.x() - si * d.y(), pose.y + si * d.x() + co * d.y())) - disc_r;
+        at_move[i] = moved;
+        min_c = std::min(min_c, last[i]);
+      }
+    };
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      if (k > 0) {
+        const FlatPoint &p0 = path[k - 1], &p1 = path[k];
+        moved += std::abs(p1.s - p0.s) * (1.0 + lp.radius() * std::max(std::abs(p0.kappa), std::abs(p1.kappa))) +
+                 lp.shiftPerKappa() * std::abs(p1.kappa - p0.kappa);
+      }
+      if (k % check_every == 0 || k + 1 == path.size()) guard(path[k].config());
     }
-    if (k % check_every == 0 || k + 1 == path.size()) guard(path[k].config());
   }
   if (min_c < options_.safety_margin_m)  // never: every leg was checked; kept as a guard
     return finish(PlanStatus::kNoPath, fmt("internal: path clearance %.3f m below the margin", min_c));
