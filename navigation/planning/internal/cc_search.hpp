@@ -11,8 +11,10 @@
 //   a state, so every path the search returns is curvature-continuous with |dkappa/ds| <= sigma_max,
 //   also at cusps (v = 0 there, the steering does not jump). Nodes are pruned on a (x, y, tau, kappa,
 //   dir) lattice but keep their exact continuous state (hybrid search). Every edge is footprint
-//   checked with body points moving <= check step between checks (adaptive: a clearance c lets the
-//   next check wait c metres of body motion, the distance field being 1-Lipschitz).
+//   checked with the certified per-disc sweep of disc_sweep.hpp (each disc re-checked when its own
+//   free motion (v - margin) / sqrt2 runs out, at least every kSweepMinStep of its motion).
+//   Lazy: a successor's sweep and the Reeds-Shepp part of its heuristic are computed when it is
+//   taken from the open list (the goal tree's likewise); most generated nodes never are.
 //   The goal is reached exactly by the caller's steering method (`connect`, the curvature-continuous
 //   Reeds-Shepp realisation of cc_path.hpp), tried from expanded nodes ("analytic expansion").
 // Why a lattice of clothoid primitives rather than subdividing one RS/holonomic path: the
