@@ -11,21 +11,25 @@
 // (options.neighbours_pairs / neighbours_triplets) to bound the O(n^3) growth (§5 step 3).
 // After the scalar updates, X is projected onto the consistent manifold by Levenberg-Marquardt over
 // the landmarks seen in this scan (the others held fixed, which fixes the gauge; when none are
-// fixed, a weighted Procrustes re-anchors on the previous map, §5 step 4), then
-// options.global_iterations damped Gauss-Newton iterations over the whole constraint graph
-// (warm-started, sparse) carry a loop closure's correction to the landmarks out of view. [DESIGN]
-// The filtered means are NOT overwritten with the projected values (options.overwrite_projected_means
-// restores the literal step 4): they are the measurement information the projection fits, so a
-// re-observation keeps pulling the map. The robot pose comes from the matched landmarks by a weighted rigid
+// fixed, a weighted Procrustes re-anchors on the previous map, §5 step 4). [DESIGN] additions:
+// * the filtered means are NOT overwritten with the projected values (options.
+//   overwrite_projected_means restores the literal step 4): they are the measurement information
+//   the projection fits, so a re-observation keeps pulling the map;
+// * the in-view projection also fits each landmark's sighting prior (options.sighting_prior:
+//   information-weighted mean of its map-frame sightings), which fixes the directions the
+//   co-observed geometry leaves free at the best sightings instead of the first one;
+// * optionally (options.global_iterations, off by default) damped Gauss-Newton iterations over
+//   the whole constraint graph per update (gpf_global.cpp).
+// The robot pose comes from the matched landmarks by a weighted rigid
 // fit (§5 step 5), [DESIGN] extended with the odometry prediction as a Gaussian prior so that 1-2
 // landmarks in view still correct it. Data association: correspondence-graph maximum clique
 // (correspondence.hpp). New landmarks start tentative; a tentative landmark that is missed
 // options.prune_misses times while in view is pruned with its constraints.
 #include <cstdint>
-
-#include <Eigen/Core>
 #include <unordered_map>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "navigation/slam/landmark_slam.hpp"
 
