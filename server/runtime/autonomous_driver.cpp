@@ -360,17 +360,19 @@ class AutonomousDriver final : public ScenarioDriver {
     const GridGeometry& g = grid.geometry;
     for (std::size_t k = 0; k < grid.cells.size(); ++k)
       if (overlay_[k] >= 12) grid.cells[k] = OccupancyGrid::kOccupied;  // seen in >= 2 recent scans
-    // Never block the car's own place (a pedestrian next to it must not make the start invalid): the
-    // recent-scan cells within the footprint grown by the safety margin + 0.4 m are not obstacles. (A
-    // 1.6 m disc around R left the front bumper's neighbourhood blocked: 'start in collision' for
-    // most replans in the crowds.)
+    // Never block the car's own place (a pedestrian touching it must not make the start invalid): the
+    // recent-scan cells within the footprint grown by 0.1 m are not obstacles; a start still closer
+    // than the margin is planned with no margin (below). (A 1.6 m disc around R left the front
+    // bumper's neighbourhood blocked: 'start in collision' in most crowd replans. A first version grew
+    // the footprint by margin + 0.4 m and erased the unmapped car the car was blocked by, 1 m ahead:
+    // the replan drove into it again, a replan loop - exec_static seed 4.)
     double fx0 = 0.0, fx1 = 0.0, hw = 0.0;
     for (const Vec2& c : model_->params().footprint) {
       fx0 = std::min(fx0, c.x());
       fx1 = std::max(fx1, c.x());
       hw = std::max(hw, std::fabs(c.y()));
     }
-    const double grow = cfg_.safety_margin + 0.4;
+    const double grow = 0.1;
     const double reach = std::max({-fx0, fx1, hw}) + grow;
     auto clearAround = [&](const Pose2& at) {
       const Pose2 vehicle_from_map = at.inverse();
