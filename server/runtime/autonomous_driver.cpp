@@ -415,6 +415,10 @@ class AutonomousDriver final : public ScenarioDriver {
       if (f.status == PlanStatus::kExact) {
         r = std::move(f);
         forward_only = true;
+      } else if (runner_ && runner_->latestTelemetry().remembered_tracks == 0) {
+        // No forward way and nobody seen around in the guard's memory (blind_zone_guard.hpp): reverse
+        // (under the guard's static rear check) rather than stand blocked for ever (exec_static seed 1:
+        // stuck facing a parked row, 50 rejected replans).
       } else {
         // No forward way: do not reverse blind through the car park; fail this replan (the car holds
         // its place under the avoidance, the monitor asks again after its cooldown).

@@ -167,6 +167,11 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
         if (sectors_raw_.d[static_cast<std::size_t>(k)] <= 0.0) sectors_relieved_.d[static_cast<std::size_t>(k)] = 0.0;
       removeMappedReturns(*scan, pose, *static_map_, opt_.static_relief, unmapped_scan_);
       tracker_.update(unmapped_scan_, pose);
+      unmapped_near_m_ = 1e9;  // the nearest return the static map does not explain
+      for (std::size_t i = 0; i < unmapped_scan_.size(); ++i)
+        if (unmapped_scan_.valid(i)) unmapped_near_m_ = std::min(unmapped_near_m_, static_cast<double>(unmapped_scan_.ranges[i]));
+      for (int k = 0; k < sectors_raw_.count; ++k)
+        if (sectors_raw_.d[static_cast<std::size_t>(k)] <= 0.0) unmapped_near_m_ = 0.0;  // blinded: unknown
     } else {
       tracker_.update(*scan, pose);
       sectors_relieved_ = sectors_raw_;
@@ -249,7 +254,12 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     // Stop band: the sub-models scale V_d (mu_V = V_d sig(D)), so with a pedestrian at contact and a
     // high desired speed the argmax still creeps at ~0.05 m/s (a moving car at contact). Once the
     // avoidance has braked below avoidance_stop_speed, hold the car still.
-    if (std::fabs(avoided.v) < opt_.avoidance_stop_speed && std::fabs(avoided.v) < 0.5 * std::fabs(desired.v))
+    // Not while the car is on its plan (flat mode) and every return within stop_band_unmapped_m is one
+    // the static map explains: the planner cleared the path from those with its margin, and holding
+    // still there traps the car next to a parked car it came within ~1 m of (each replan then starts
+    // with a slow move the band zeroes: zara01 seed 1 stood blocked through 35 replans).
+    const bool only_mapped_near = static_map_ && sel.mode == ControlMode::kFlat && unmapped_near_m_ > opt_.stop_band_unmapped_m;
+    if (!only_mapped_near && std::fabs(avoided.v) < opt_.avoidance_stop_speed && std::fabs(avoided.v) < 0.5 * std::fabs(desired.v))
       avoided.v = 0.0;
     if (want_distribution_.load(std::memory_order_relaxed)) {
       avoidance_.fusedGrid(grid_);

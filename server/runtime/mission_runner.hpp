@@ -84,6 +84,7 @@ struct MissionRunnerOptions {
   double arrive_speed = 0.05;          // m/s, |v| below which the car counts as stopped at the goal
   bool use_avoidance = true;
   double avoidance_stop_speed = 0.1;   // m/s, an avoided |V| below this (and below V_d / 2) becomes 0
+  double stop_band_unmapped_m = 2.5;   // ... unless in flat mode every return this near is explained by the static map
   bool publish_distribution = false;   // fill TickTelemetry::distribution every tick
   SectorOptions sectors;
   StaticReliefOptions static_relief;   // used once setStaticMap() gave a map
@@ -202,6 +203,7 @@ class MissionRunner {
 
   std::shared_ptr<const DistanceField> static_map_;
   StaticReliefStats relief_stats_;
+  double unmapped_near_m_ = 0.0;       // m, nearest unexplained return of the last scan (0 = none known yet / blinded)
   LaserScan unmapped_scan_;           // the scan without the returns the static map explains (tracker input)
   SectorDistances sectors_;
   SectorDistances sectors_raw_;
