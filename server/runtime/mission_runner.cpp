@@ -162,16 +162,18 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     computeSectorDistances(*scan, opt_.sectors, sectors_raw_);
     if (static_map_) {
       relief_stats_ = computeRelievedSectorDistances(*scan, opt_.sectors, pose, *static_map_, opt_.static_relief, sectors_relieved_);
-      // A blinded sector (sectors.hpp: something against the laser window) stays blocked when relieved.
-      for (int k = 0; k < sectors_raw_.count; ++k)
-        if (sectors_raw_.d[static_cast<std::size_t>(k)] <= 0.0) sectors_relieved_.d[static_cast<std::size_t>(k)] = 0.0;
       removeMappedReturns(*scan, pose, *static_map_, opt_.static_relief, unmapped_scan_);
       tracker_.update(unmapped_scan_, pose);
       unmapped_near_m_ = 1e9;  // the nearest return the static map does not explain
       for (std::size_t i = 0; i < unmapped_scan_.size(); ++i)
         if (unmapped_scan_.valid(i)) unmapped_near_m_ = std::min(unmapped_near_m_, static_cast<double>(unmapped_scan_.ranges[i]));
-      for (int k = 0; k < sectors_raw_.count; ++k)
-        if (sectors_raw_.d[static_cast<std::size_t>(k)] <= 0.0) unmapped_near_m_ = 0.0;  // blinded: unknown
+      // A blinded sector (sectors.hpp: something against the laser window) stays blocked when relieved,
+      // and what is in it is unknown, not explained by the map.
+      for (int k = 0; k < sectors_raw_.count; ++k) {
+        if (sectors_raw_.d[static_cast<std::size_t>(k)] > 0.0) continue;
+        sectors_relieved_.d[static_cast<std::size_t>(k)] = 0.0;
+        unmapped_near_m_ = 0.0;
+      }
     } else {
       tracker_.update(*scan, pose);
       sectors_relieved_ = sectors_raw_;
