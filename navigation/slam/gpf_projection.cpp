@@ -100,13 +100,14 @@ void GeometricProjectionFilter::filterConstraints(const std::vector<int>& slots,
     int slot;
     Vec2 z;
     double var;
+    Eigen::Matrix2d cov;
   };
   std::vector<Seen> seen;
   std::unordered_set<int> dup;
   for (std::size_t i = 0; i < obs.size(); ++i) {
     const int s = slot_of_obs[i];
     if (s < 0 || !dup.insert(s).second) continue;
-    seen.push_back({s, obs[i].p, 0.5 * obs[i].cov.trace()});
+    seen.push_back({s, obs[i].p, 0.5 * obs[i].cov.trace(), obs[i].cov});
   }
   (void)slots;
   const std::size_t n = seen.size();
@@ -125,7 +126,13 @@ void GeometricProjectionFilter::filterConstraints(const std::vector<int>& slots,
       const int a = seen[i].slot, b = seen[j].slot;
       const std::uint64_t key = pairKey(a, b);
       if (!done_pairs.insert(key).second) continue;
-      const double d = nb[q].first, r = seen[i].var + seen[j].var;
+      const double d = nb[q].first;
+      double r = seen[i].var + seen[j].var;
+      if (opt_.directional_variance) {
+        Vec2 gr[3];
+        (void)gpf_detail::constraintResidual(seen[i].z, seen[j].z, nullptr, 0.0, gr);
+        r = gr[0].dot(seen[i].cov * gr[0]) + gr[1].dot(seen[j].cov * gr[1]) + 1e-12;
+      }
       const auto it = pairs_.find(key);
       if (it == pairs_.end()) {
         pairs_[key] = newConstraint(std::min(a, b), std::max(a, b), -1, d, r);
@@ -147,7 +154,12 @@ void GeometricProjectionFilter::filterConstraints(const std::vector<int>& slots,
         const int a = seen[i].slot, b = seen[j].slot, c = seen[k].slot;
         const double ang = orientedAngle(seen[i].z, seen[j].z, seen[k].z);
         const double dij2 = (seen[i].z - seen[j].z).squaredNorm(), dik2 = (seen[i].z - seen[k].z).squaredNorm();
-        const double r = (seen[i].var + seen[j].var) / dij2 + (seen[i].var + seen[k].var) / dik2;
+        double r = (seen[i].var + seen[j].var) / dij2 + (seen[i].var + seen[k].var) / dik2;
+        if (opt_.directional_variance) {
+          Vec2 gr[3];
+          (void)gpf_detail::constraintResidual(seen[i].z, seen[j].z, &seen[k].z, 0.0, gr);
+          r = gr[0].dot(seen[i].cov * gr[0]) + gr[1].dot(seen[j].cov * gr[1]) + gr[2].dot(seen[k].cov * gr[2]) + 1e-12;
+        }
         const std::uint64_t key = tripletKey(a, b, c);
         const auto it = triplets_.find(key);
         if (it == triplets_.end()) {

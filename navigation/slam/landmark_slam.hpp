@@ -53,6 +53,12 @@ struct SlamOptions {
   bool sighting_prior = true;
   double sighting_prior_weight = 0.25;  // the prior's information = weight x one average sighting's
   double min_triplet_arm_m = 0.5;
+  // Measurement variance of a scan's distance / angle (filterConstraints): true = the observation
+  // covariances through the quantity's gradient (g_a^T C_a g_a + ...), so a long-range reflector's
+  // large tangential error (range x beam spacing) counts fully when it lies across the pair, and its
+  // small range error when it lies along it; false = the former isotropic 0.5 trace(C) per landmark,
+  // which halves the tangential variance of a single-beam far reflector (docs/map-building.md, session 5).
+  bool directional_variance = true;
   // Map landmark covariance floor (m, 1-sigma).
   double landmark_sigma_floor = 0.003;
 };
