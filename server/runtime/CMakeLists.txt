@@ -20,10 +20,16 @@ target_link_libraries(bisnav_maps PUBLIC bisnav_slam bisnav_mapping nlohmann_jso
 # bisnavd (issue 7): server config, composition root (threads, sim backend, ApiBackend), executable.
 add_library(bisnav_server_config STATIC server_config.cpp)
 target_link_libraries(bisnav_server_config PUBLIC bisnav_config PRIVATE bisnav_warnings)
-add_library(bisnav_app STATIC app.cpp app_backend.cpp app_control.cpp app_planner.cpp thread_priority.cpp control_backend.cpp
-  replan_obstacles.cpp slam_worker.cpp)
+# Thread priorities and the priority-inheriting mutex (control thread vs workers).
+add_library(bisnav_threads STATIC thread_priority.cpp)
+target_link_libraries(bisnav_threads PUBLIC bisnav_core Threads::Threads PRIVATE bisnav_warnings)
+# Replanning (issue 6 §5): the current obstacle map and the replan policy, one implementation for
+# bisnavd and the scenario runner's autonomous driver.
+add_library(bisnav_replan STATIC replan_obstacles.cpp replan_planner.cpp)
+target_link_libraries(bisnav_replan PUBLIC bisnav_planning bisnav_threads PRIVATE bisnav_distance_field bisnav_warnings)
+add_library(bisnav_app STATIC app.cpp app_backend.cpp app_control.cpp app_planner.cpp control_backend.cpp slam_worker.cpp)
 target_link_libraries(bisnav_app
-  PUBLIC bisnav_server_config
+  PUBLIC bisnav_server_config bisnav_threads bisnav_replan
   PRIVATE bisnav_http bisnav_ws bisnav_mission bisnav_simconfig bisnav_sim bisnav_maps bisnav_mapping
           bisnav_distance_field bisnav_planning bisnav_mission_runner bisnav_slam bisnav_perception bisnav_can bisnav_laser
           spdlog::spdlog bisnav_warnings)
@@ -35,4 +41,4 @@ target_link_libraries(bisnav_mapping_driver PUBLIC bisnav_maps bisnav_scenario b
 # Execution in simulation (issue 6): the "autonomous" scenario driver, SLAM localiser adapter, metrics.
 add_library(bisnav_autonomous_driver STATIC autonomous_driver.cpp slam_localiser.cpp exec_metrics.cpp)
 target_link_libraries(bisnav_autonomous_driver PUBLIC bisnav_mission_runner bisnav_scenario bisnav_maps
-  PRIVATE bisnav_planning bisnav_distance_field bisnav_slam bisnav_perception bisnav_warnings)
+  PRIVATE bisnav_planning bisnav_replan bisnav_distance_field bisnav_slam bisnav_perception bisnav_warnings)

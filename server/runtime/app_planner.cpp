@@ -2,6 +2,7 @@
 // MissionRunner's ReplanMonitor while executing. One thread, below the control thread (nice
 // planner.nice); it never holds a lock the control thread waits on for longer than a copy.
 #include "server/runtime/app_impl.hpp"
+#include "server/runtime/replan_planner.hpp"
 
 namespace bisnav::detail {
 
@@ -182,26 +183,27 @@ void AppImpl::runReplan(const ReplanRequest& request) {
   if (auto field = fieldForActiveMap(); !field) {
     fail = field.error().message;
   } else {
-    // People first kept at the margin the avoidance passes them at; when the car already stands
-    // closer (invalid start) or no path keeps it, half of it, then only the footprint margin.
-    const auto scans = recent_scans_.snapshot();
-    const double full = cfg_.replan_people_margin_m;
-    for (const double margin : {full, 0.5 * full, 0.0}) {
-      RecentObstacleOptions ro;
-      ro.live_margin_m = margin;
-      const OccupancyGrid grid = withRecentObstacles(*grid_, scans, Pose2{r.from.x, r.from.y, r.from.theta}, ro, field->get());
-      auto live = std::make_shared<const DistanceField>(buildDistanceField(grid));
-      const Planner planner(model_, live, plannerOptions());
-      PlanRequest req;
-      req.start = r.from;
-      req.goal = r.goal;
-      req.seed = last_seed_ + 7919u * r.sequence;
-      req.cancel = &plan_cancel_;
-      pr = planner.plan(req);
-      info.people_margin = margin;
-      if (pr.status == PlanStatus::kExact || pr.status == PlanStatus::kCancelled || margin <= 0.0) break;
-      spdlog::info("replan {}: {} with people kept at {:.2f} m: {}", r.sequence, planStatusName(pr.status), margin, pr.message);
+    // The shared replan policy (replan_planner.hpp): people kept at the avoidance's passing margin,
+    // then half of it, then 0; no safety margin for an invalid start; long reverse driving only
+    // forward-only or when nobody is remembered around the car.
+    PlanRequest req;
+    req.start = r.from;
+    req.goal = r.goal;
+    req.seed = last_seed_ + 7919u * r.sequence;
+    req.cancel = &plan_cancel_;
+    ReplanPolicy policy;
+    policy.people_margin_m = cfg_.replan_people_margin_m;
+    policy.max_reverse_m = cfg_.replan_max_reverse_m;
+    const ReplanOutcome out = planReplan(model_, *grid_, **field, recent_scans_.snapshot(), req, plannerOptions(), policy,
+                                         runner->latestTelemetry().remembered_tracks);
+    for (std::size_t k = 0; k + 1 < out.attempts.size(); ++k) {
+      const ReplanAttempt& a = out.attempts[k];
+      spdlog::info("replan {}: {} with people kept at {:.2f} m, safety margin {:.2f} m{}: {}", r.sequence,
+                   planStatusName(a.status), a.people_margin_m, a.safety_margin_m, a.forward_only ? ", forward only" : "",
+                   a.message);
     }
+    pr = out.result;
+    info.people_margin = out.people_margin_m;
     if (pr.status != PlanStatus::kExact) fail = std::string(planStatusName(pr.status)) + ": " + pr.message;
   }
   info.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

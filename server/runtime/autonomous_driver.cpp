@@ -20,6 +20,7 @@
 #include "server/runtime/exec_metrics.hpp"
 #include "server/runtime/map_store.hpp"
 #include "server/runtime/mission_runner.hpp"
+#include "server/runtime/replan_planner.hpp"
 #include "server/runtime/scenario_runner.hpp"
 #include "server/runtime/slam_localiser.hpp"
 #include "server/runtime/yaml_view.hpp"
@@ -41,6 +42,7 @@ struct AutoConfig {
   double steer_lag_s = 0.0;  // identified steering-servo time constant (flat law lead)
   double kappa_margin = 0.98;  // the planner default; lower = steering authority left for the feedback
   double max_reverse_m = 10.0;  // a replan reversing farther is tried again forward-only (front laser only)
+  double people_margin_m = 1.0;  // replans keep unexplained (live) obstacles this far (replan_planner.hpp)
   double flat_pos = 1.0, flat_head = rad(15.0);
 };
 
@@ -218,7 +220,6 @@ class AutonomousDriver final : public ScenarioDriver {
   void setMap(StoredMap map) {
     map_ = std::move(map);
     field_ = std::make_shared<const DistanceField>(buildDistanceField(map_.obstacles));
-    overlay_.assign(map_.obstacles.cells.size(), 0);
   }
 
   Command tickMapping(const DriverTickInput& in) {
@@ -265,14 +266,6 @@ class AutonomousDriver final : public ScenarioDriver {
     // more winding car-park route (worse tracking), so the default stays.
     po.kappa_margin = cfg_.kappa_margin;
     return po;
-  }
-
-  static double reverseLength(const Trajectory& t) {
-    double len = 0.0;
-    for (std::size_t i = 1; i < t.samples.size(); ++i)
-      if (t.samples[i - 1].direction < 0)
-        len += std::hypot(t.samples[i].state.x - t.samples[i - 1].state.x, t.samples[i].state.y - t.samples[i - 1].state.y);
-    return len;
   }
 
   Command tickPlanning(const DriverTickInput& in) {
@@ -340,94 +333,26 @@ class AutonomousDriver final : public ScenarioDriver {
     metrics_.reserve(static_cast<std::size_t>(4000.0 / dt_));
   }
 
-  void recordScan(const LaserScan& scan, const Pose2& map_from_vehicle) {
-    // Cells hit by this scan (for replans): a counter per cell that decays per scan.
-    const GridGeometry& g = map_.obstacles.geometry;
-    const Pose2 map_from_laser = map_from_vehicle * scan.vehicle_from_laser;
-    for (auto& c : overlay_) c = static_cast<std::uint8_t>(c > 0 ? c - 1 : 0);
-    for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-      const double r = scan.ranges[i];
-      if (!std::isfinite(r) || r > 15.0 || r < 0.1) continue;
-      const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-      const Vec2 p = map_from_laser * Vec2(r * std::cos(a), r * std::sin(a));
-      const int c = g.col(p.x()), rr = g.row(p.y());
-      if (g.contains(c, rr)) overlay_[g.index(c, rr)] = static_cast<std::uint8_t>(std::min(60, overlay_[g.index(c, rr)] + 8));
-    }
-  }
-
-  void replan(const ReplanRequest& req, const Pose2& pose) {
-    OccupancyGrid grid = map_.obstacles;
-    const GridGeometry& g = grid.geometry;
-    for (std::size_t k = 0; k < grid.cells.size(); ++k)
-      if (overlay_[k] >= 12) grid.cells[k] = OccupancyGrid::kOccupied;  // seen in >= 2 recent scans
-    // Never block the car's own place (a pedestrian touching it must not make the start invalid): the
-    // recent-scan cells within the footprint grown by 0.1 m are not obstacles; a start still closer
-    // than the margin is planned with no margin (below). (A 1.6 m disc around R left the front
-    // bumper's neighbourhood blocked: 'start in collision' in most crowd replans. A first version grew
-    // the footprint by margin + 0.4 m and erased the unmapped car the car was blocked by, 1 m ahead:
-    // the replan drove into it again, a replan loop - exec_static seed 4.)
-    double fx0 = 0.0, fx1 = 0.0, hw = 0.0;
-    for (const Vec2& c : model_->params().footprint) {
-      fx0 = std::min(fx0, c.x());
-      fx1 = std::max(fx1, c.x());
-      hw = std::max(hw, std::fabs(c.y()));
-    }
-    const double grow = 0.1;
-    const double reach = std::max({-fx0, fx1, hw}) + grow;
-    auto clearAround = [&](const Pose2& at) {
-      const Pose2 vehicle_from_map = at.inverse();
-      for (int r = g.row(at.y - reach); r <= g.row(at.y + reach); ++r)
-        for (int c = g.col(at.x - reach); c <= g.col(at.x + reach); ++c) {
-          if (!g.contains(c, r) || map_.obstacles.cells[g.index(c, r)] == OccupancyGrid::kOccupied) continue;
-          const Vec2 q = vehicle_from_map * g.cellCentre(c, r);
-          if (q.x() >= fx0 - grow && q.x() <= fx1 + grow && std::fabs(q.y()) <= hw + grow)
-            grid.cells[g.index(c, r)] = map_.obstacles.cells[g.index(c, r)];
-        }
-    };
-    clearAround(pose);
-    // Nor the goal's place: a pedestrian standing there now made the goal invalid (INVALID_GOAL); the
-    // avoidance deals with whoever is still there on arrival.
-    clearAround(req.goal);
-    auto field = std::make_shared<const DistanceField>(buildDistanceField(grid));
-    const Planner planner(model_, field, plannerOptions());
+  // The replan: the shared policy of bisnavd (replan_planner.hpp) on the map plus the recent scans.
+  void replan(const ReplanRequest& req) {
     PlanRequest pr;
     pr.start = req.from;
     pr.goal = req.goal;
     pr.seed = seed_ + 7919u * req.sequence;
-    PlanResult r = planner.plan(pr);
-    if (r.status == PlanStatus::kInvalidStart && cfg_.safety_margin > 0.0) {
-      // The avoidance may leave the car closer to a mapped obstacle than the planner's margin: plan
-      // the way out with no margin rather than not at all (the avoidance keeps it off the obstacles).
-      PlannerOptions no_margin = plannerOptions();
-      no_margin.safety_margin_m = 0.0;
-      r = Planner(model_, field, no_margin).plan(pr);
-    }
-    // The only laser looks forward: a replan that reverses a long way drives blind (students001 seed 6:
-    // a 54.8 m all-reverse replan through the crowd, 18 rear contacts). Try forward-only first then;
-    // keep the reversing plan only when there is no forward one.
-    const double reverse_m = r.status == PlanStatus::kExact ? reverseLength(r.trajectory) : 0.0;
-    bool forward_only = false;
-    if (reverse_m > cfg_.max_reverse_m) {
-      PlannerOptions fo = plannerOptions();
-      fo.allow_reverse = false;
-      const Planner forward(model_, field, fo);
-      PlanResult f = forward.plan(pr);
-      if (f.status == PlanStatus::kExact) {
-        r = std::move(f);
-        forward_only = true;
-      } else if (runner_ && runner_->latestTelemetry().remembered_tracks == 0) {
-        // No forward way and nobody seen around in the guard's memory (blind_zone_guard.hpp): reverse
-        // (under the guard's static rear check) rather than stand blocked for ever (exec_static seed 1:
-        // stuck facing a parked row, 50 rejected replans).
-      } else {
-        // No forward way: do not reverse blind through the car park; fail this replan (the car holds
-        // its place under the avoidance, the monitor asks again after its cooldown).
-        r.status = PlanStatus::kNoPath;
-        r.message = "rejected: reverses " + std::to_string(reverse_m) + " m (front laser only) and no forward plan";
-      }
-    }
+    ReplanPolicy policy;
+    policy.people_margin_m = cfg_.people_margin_m;
+    policy.max_reverse_m = cfg_.max_reverse_m;
+    const int remembered = runner_ ? runner_->latestTelemetry().remembered_tracks : 0;
+    const ReplanOutcome out = planReplan(model_, map_.obstacles, *field_, recent_scans_.snapshot(), pr, plannerOptions(),
+                                         policy, remembered);
+    const PlanResult& r = out.result;
+    nlohmann::json attempts = nlohmann::json::array();
+    for (const ReplanAttempt& a : out.attempts)
+      attempts.push_back({{"people_margin_m", a.people_margin_m}, {"safety_margin_m", a.safety_margin_m},
+                          {"forward_only", a.forward_only}, {"status", std::string(planStatusName(a.status))}});
     nlohmann::json info = {{"t", req.t}, {"reason", std::string(replanReasonName(req.reason))},
-                           {"reverse_m", reverse_m}, {"forward_only", forward_only},
+                           {"reverse_m", out.reverse_m}, {"forward_only", out.forward_only},
+                           {"people_margin_m", out.people_margin_m}, {"attempts", std::move(attempts)},
                            {"status", std::string(planStatusName(r.status))}, {"length_m", r.length_m},
                            {"message", r.message}, {"from", {req.from.x, req.from.y, req.from.theta}}};
     replan_log_.push_back(info);
@@ -450,7 +375,7 @@ class AutonomousDriver final : public ScenarioDriver {
     clock_.set(in.t);
     const Command cmd = runner_->tick(in.dt, in.odometry, in.odometry_pose, in.scan);
     const TickTelemetry& tel = runner_->lastTelemetry();
-    if (in.scan) recordScan(*in.scan, tel.pose);
+    if (in.scan) recent_scans_.add(std::make_shared<const LaserScan>(*in.scan), tel.pose);  // for replans
     const Trajectory* traj = nullptr;
     for (const auto& tr : trajectories_)
       if (tr->id == tel.trajectory_id) traj = tr.get();
@@ -459,7 +384,7 @@ class AutonomousDriver final : public ScenarioDriver {
     if (pending_) {
       const ReplanRequest r = *pending_;
       pending_.reset();
-      replan(r, tel.pose);
+      replan(r);
     }
     if (runner_->arrived()) {
       if (std::fabs(truth_.v) < 0.02 || ++arrived_ticks_ > static_cast<int>(3.0 / dt_)) phase_ = Phase::kDone;
@@ -476,7 +401,7 @@ class AutonomousDriver final : public ScenarioDriver {
   nlohmann::json replan_log_ = nlohmann::json::array();
   StoredMap map_;
   std::shared_ptr<const DistanceField> field_;
-  std::vector<std::uint8_t> overlay_;
+  RecentScans recent_scans_;  // the newest scans with the pose of R at each (replans)
   Pose2 start_in_map_, mapping_end_odom_;
   Phase phase_ = Phase::kPlanning;
   VehicleState truth_;
@@ -522,8 +447,10 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
     cfg.avoidance = b.boolean("avoidance", true);
     cfg.static_relief = b.boolean("static_relief", true);
     if (auto p = b.optional("planner")) {
-      p->rejectUnknown({"budget_s", "safety_margin", "attempts", "replan_latency_s", "kappa_margin", "max_reverse_m"});
+      p->rejectUnknown({"budget_s", "safety_margin", "attempts", "replan_latency_s", "kappa_margin", "max_reverse_m",
+                        "people_margin_m"});
       cfg.max_reverse_m = p->number("max_reverse_m", 10.0, 0.0, 1000.0);
+      cfg.people_margin_m = p->number("people_margin_m", 1.0, 0.0, 3.0);
       cfg.kappa_margin = p->number("kappa_margin", 0.98, 0.3, 0.98);
       cfg.budget_s = p->number("budget_s", 5.0, 0.05, 120.0);
       cfg.safety_margin = p->number("safety_margin", 0.15, 0.0, 2.0);

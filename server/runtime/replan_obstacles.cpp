@@ -28,7 +28,18 @@ void RecentScans::clear() {
   n_ = 0;
 }
 
-OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans, const Pose2& car,
+FootprintBox FootprintBox::of(const std::vector<Vec2>& polygon) {
+  FootprintBox b;
+  for (const Vec2& c : polygon) {
+    b.x_min = std::min(b.x_min, c.x());
+    b.x_max = std::max(b.x_max, c.x());
+    b.half_width = std::max(b.half_width, std::fabs(c.y()));
+  }
+  return b;
+}
+
+OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans,
+                                  const FootprintBox& footprint, const std::vector<Pose2>& keep_clear,
                                   const RecentObstacleOptions& o, const DistanceField* stored_field) {
   OccupancyGrid grid = stored;
   const GridGeometry& g = grid.geometry;
@@ -50,20 +61,31 @@ OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector
       hits[k] = static_cast<std::uint8_t>(std::min(255, hits[k] + 1));
     }
   }
-  const double r2 = o.clear_radius_m * o.clear_radius_m;
+  // The keep-clear boxes: a cell centre inside any of them is never marked (seen or grown).
+  std::vector<Pose2> vehicle_from_map;
+  vehicle_from_map.reserve(keep_clear.size());
+  for (const Pose2& p : keep_clear) vehicle_from_map.push_back(p.inverse());
+  const double grow = o.clear_grow_m;
+  const auto keptClear = [&](const Vec2& centre) {
+    for (const Pose2& v : vehicle_from_map) {
+      const Vec2 q = v * centre;
+      if (q.x() >= footprint.x_min - grow && q.x() <= footprint.x_max + grow && std::fabs(q.y()) <= footprint.half_width + grow)
+        return true;
+    }
+    return false;
+  };
   std::vector<std::pair<int, int>> live;
   for (int r = 0; r < g.height; ++r) {
     for (int c = 0; c < g.width; ++c) {
       const std::size_t k = g.index(c, r);
       if (hits[k] < o.min_hits) continue;
       const Vec2 centre = g.cellCentre(c, r);
-      const Vec2 d = centre - Vec2(car.x, car.y);
-      if (d.squaredNorm() < r2) continue;
+      if (keptClear(centre)) continue;
       grid.cells[k] = OccupancyGrid::kOccupied;
       if (o.live_margin_m > 0.0 && (!stored_field || stored_field->at(centre) > o.explained_m)) live.emplace_back(c, r);
     }
   }
-  // Grow the live cells by the margin (a disc of cells), outside the car's clear radius.
+  // Grow the live cells by the margin (a disc of cells), outside the keep-clear boxes.
   const int m = static_cast<int>(std::ceil(o.live_margin_m / g.resolution));
   const double m2 = (o.live_margin_m / g.resolution) * (o.live_margin_m / g.resolution);
   for (const auto& [c0, r0] : live) {
@@ -74,7 +96,7 @@ OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector
         if (!g.contains(c, r)) continue;
         const std::size_t k = g.index(c, r);
         if (grid.cells[k] == OccupancyGrid::kOccupied) continue;
-        if ((g.cellCentre(c, r) - Vec2(car.x, car.y)).squaredNorm() < r2) continue;
+        if (keptClear(g.cellCentre(c, r))) continue;
         grid.cells[k] = OccupancyGrid::kOccupied;
       }
     }

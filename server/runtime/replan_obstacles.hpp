@@ -1,10 +1,15 @@
 #pragma once
-// "The current obstacle map" a replan plans on (issue 7, replanning in bisnavd): the active map's
-// stored obstacle grid plus what the laser sees now. Same rule as the scenario runner's autonomous
-// driver (server/runtime/autonomous_driver.cpp): a cell is marked occupied when beam end points of
-// at least `min_hits` of the recent scans fall into it (one scan's spurious return does not block a
-// lane), except inside `clear_radius_m` around the car (a pedestrian next to the car must not make
-// the start invalid; stored obstacles there are kept).
+// "The current obstacle map" a replan plans on (issue 6 replanning, used by bisnavd and by the
+// scenario runner's autonomous driver through replan_planner.hpp): the stored obstacle grid plus
+// what the laser sees now. A cell is marked occupied when beam end points of at least `min_hits` of
+// the recent scans fall into it (one scan's spurious return does not block a lane), except inside
+// the car's footprint (grown by `clear_grow_m`) at each keep-clear pose: at the start (a pedestrian
+// touching the car must not make the start invalid) and at the goal (a pedestrian standing there now
+// must not make the goal invalid; the avoidance deals with whoever is still there on arrival). Stored
+// obstacles inside those boxes are kept. (A 1.6 m disc around R, the former rule, left the front
+// bumper's neighbourhood blocked - the bumper is 2.1 m ahead of R: 'start in collision' in most crowd
+// replans; a box grown by margin + 0.4 m erased the unmapped car the car was blocked by 1 m ahead and
+// the replan drove into it again - exec_static seed 4. Hence the footprint + 0.1 m.)
 // Live margin (people): a seen cell that the stored map does not explain (farther than
 // `explained_m` from a stored obstacle, by `stored_field`) is a pedestrian or another newcomer; it is
 // grown by `live_margin_m`, so the replan keeps the clearance at which the Bayesian avoidance lets the
@@ -44,18 +49,26 @@ class RecentScans {
   std::size_t n_ = 0;
 };
 
+// The footprint's bounding box in the frame of R (m): x from x_min (rear, < 0) to x_max (front),
+// |y| <= half_width.
+struct FootprintBox {
+  double x_min = 0.0, x_max = 0.0, half_width = 0.0;
+  static FootprintBox of(const std::vector<Vec2>& polygon);
+};
+
 struct RecentObstacleOptions {
   int min_hits = 2;            // scans that must see a cell
   double max_range_m = 15.0;   // beams beyond are ignored (sparse, noisy)
-  double clear_radius_m = 1.6; // around R
+  double clear_grow_m = 0.1;   // growth of the footprint box kept clear at each keep-clear pose
   double live_margin_m = 0.0;  // growth of the unexplained (live) cells; 0 = none
   double explained_m = 0.25;   // a seen cell this close to a stored obstacle is the stored obstacle
 };
 
-// The stored grid with the recently seen obstacles added (see above). `car`: R in the map frame.
-// `stored_field`: the distance field of `stored` (needed for live_margin_m > 0; nullptr = every seen
-// cell counts as live).
-OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans, const Pose2& car,
+// The stored grid with the recently seen obstacles added (see above). `keep_clear`: R poses in the
+// map frame (start, goal) whose grown footprint box stays as stored. `stored_field`: the distance
+// field of `stored` (needed for live_margin_m > 0; nullptr = every seen cell counts as live).
+OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans,
+                                  const FootprintBox& footprint, const std::vector<Pose2>& keep_clear,
                                   const RecentObstacleOptions& options = {}, const DistanceField* stored_field = nullptr);
 
 }  // namespace bisnav

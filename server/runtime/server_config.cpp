@@ -105,7 +105,7 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.planner_nice = p->integer("nice", c.planner_nice, 0, 19);
       if (auto r = p->optional("replan")) {
         r->rejectUnknown({"enabled", "frozen_timeout_s", "blocked_timeout_s", "deviation_max_m", "end_timeout_s", "cooldown_s",
-                          "people_margin_m"});
+                          "people_margin_m", "max_reverse_m"});
         auto& o = c.replan;
         c.replan_enabled = r->boolean("enabled", true);
         o.frozen_timeout_s = r->number("frozen_timeout_s", o.frozen_timeout_s, 0.5, 600.0);
@@ -114,6 +114,7 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
         o.end_timeout_s = r->number("end_timeout_s", o.end_timeout_s, 0.1, 600.0);
         o.cooldown_s = r->number("cooldown_s", o.cooldown_s, 0.5, 600.0);
         c.replan_people_margin_m = r->number("people_margin_m", c.replan_people_margin_m, 0.0, 3.0);
+        c.replan_max_reverse_m = r->number("max_reverse_m", c.replan_max_reverse_m, 0.0, 1000.0);
       }
     }
     if (auto l = b.optional("log")) {

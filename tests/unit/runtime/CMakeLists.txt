@@ -1,6 +1,7 @@
 bisnav_add_test(runtime_vehicle_config_test SOURCES vehicle_config_test.cpp LIBS bisnav_config)
 # bisnavd runtime pieces (issue 7).
 bisnav_add_test(runtime_server_config_test SOURCES server_config_test.cpp LIBS bisnav_server_config)
-bisnav_add_test(runtime_replan_obstacles_test SOURCES replan_obstacles_test.cpp LIBS bisnav_app)
-bisnav_add_test(runtime_thread_priority_test SOURCES thread_priority_test.cpp LIBS bisnav_app Threads::Threads)
+bisnav_add_test(runtime_replan_obstacles_test SOURCES replan_obstacles_test.cpp LIBS bisnav_replan bisnav_distance_field)
+bisnav_add_test(runtime_thread_priority_test SOURCES thread_priority_test.cpp LIBS bisnav_threads)
 bisnav_add_test(runtime_control_backend_test SOURCES control_backend_test.cpp LIBS bisnav_app bisnav_can bisnav_laser bisnav_simconfig bisnav_kinematics)
+bisnav_add_test(runtime_replan_planner_test SOURCES replan_planner_test.cpp LIBS bisnav_replan bisnav_distance_field bisnav_kinematics)

@@ -20,6 +20,9 @@ OccupancyGrid freeGrid() {
   return g;
 }
 
+// The CyCab's footprint box (R frame): 0.35 m behind R, 1.55 m ahead, 0.6 m to each side.
+const FootprintBox kBox{-0.35, 1.55, 0.6};
+
 // One beam straight ahead of R (laser at R) hitting at `range`.
 std::shared_ptr<const LaserScan> beam(float range) {
   auto s = std::make_shared<LaserScan>();
@@ -36,26 +39,37 @@ TEST(ReplanObstacles, CellSeenInTwoScansBecomesOccupiedOneScanDoesNot) {
   const GridGeometry& geo = g.geometry;
   const std::size_t hit = geo.index(geo.col(2.05 + 5.0), geo.row(5.05));
   const std::vector<ScanAt> one{{beam(5.0f), car}};
-  EXPECT_EQ(withRecentObstacles(g, one, car).cells[hit], OccupancyGrid::kFree);
+  EXPECT_EQ(withRecentObstacles(g, one, kBox, {car}).cells[hit], OccupancyGrid::kFree);
   const std::vector<ScanAt> two{{beam(5.0f), car}, {beam(5.0f), car}};
-  const OccupancyGrid out = withRecentObstacles(g, two, car);
+  const OccupancyGrid out = withRecentObstacles(g, two, kBox, {car});
   EXPECT_EQ(out.cells[hit], OccupancyGrid::kOccupied);
   int occupied = 0;
   for (auto c : out.cells) occupied += c == OccupancyGrid::kOccupied;
   EXPECT_EQ(occupied, 1);
 }
 
-TEST(ReplanObstacles, NothingIsAddedAroundTheCarNorBeyondTheRangeLimit) {
+TEST(ReplanObstacles, NothingIsAddedInTheFootprintAtStartAndGoalNorBeyondTheRangeLimit) {
   const OccupancyGrid g = freeGrid();
+  const GridGeometry& geo = g.geometry;
   const Pose2 car{2.05, 5.05, 0.0};
-  const std::vector<ScanAt> near{{beam(1.0f), car}, {beam(1.0f), car}};
-  for (auto c : withRecentObstacles(g, near, car).cells) EXPECT_EQ(c, OccupancyGrid::kFree);
+  // A pedestrian touching the front bumper (1.6 m ahead of R: inside the box grown by 0.1 m; the
+  // former 1.6 m disc around R would have kept it).
+  const std::vector<ScanAt> near{{beam(1.6f), car}, {beam(1.6f), car}};
+  for (auto c : withRecentObstacles(g, near, kBox, {car}).cells) EXPECT_EQ(c, OccupancyGrid::kFree);
+  // 0.2 m beyond the grown box it is an obstacle.
+  const std::vector<ScanAt> ahead{{beam(1.9f), car}, {beam(1.9f), car}};
+  EXPECT_EQ(withRecentObstacles(g, ahead, kBox, {car}).cells[geo.index(geo.col(2.05 + 1.9), geo.row(5.05))], OccupancyGrid::kOccupied);
+  // Someone standing where the car is to stop (the goal) does not block the goal's footprint.
+  const Pose2 goal{5.05, 5.05, M_PI / 2.0};  // footprint along +y from (5.05, 4.70) to (5.05, 6.60)
+  const std::vector<ScanAt> at_goal{{beam(3.0f), car}, {beam(3.0f), car}};
+  EXPECT_EQ(withRecentObstacles(g, at_goal, kBox, {car}).cells[geo.index(geo.col(5.05), geo.row(5.05))], OccupancyGrid::kOccupied);
+  EXPECT_EQ(withRecentObstacles(g, at_goal, kBox, {car, goal}).cells[geo.index(geo.col(5.05), geo.row(5.05))], OccupancyGrid::kFree);
   const std::vector<ScanAt> far{{beam(16.0f), car}, {beam(16.0f), car}};
-  for (auto c : withRecentObstacles(g, far, car).cells) EXPECT_EQ(c, OccupancyGrid::kFree);
+  for (auto c : withRecentObstacles(g, far, kBox, {car}).cells) EXPECT_EQ(c, OccupancyGrid::kFree);
   // Stored obstacles near the car stay.
   OccupancyGrid stored = g;
   stored.cells[g.geometry.index(21, 50)] = OccupancyGrid::kOccupied;
-  EXPECT_EQ(withRecentObstacles(stored, {}, car).cells[g.geometry.index(21, 50)], OccupancyGrid::kOccupied);
+  EXPECT_EQ(withRecentObstacles(stored, {}, kBox, {car}).cells[g.geometry.index(21, 50)], OccupancyGrid::kOccupied);
 }
 
 TEST(ReplanObstacles, UnexplainedCellsGrowByThePeopleMarginMappedOnesDoNot) {
@@ -74,7 +88,7 @@ TEST(ReplanObstacles, UnexplainedCellsGrowByThePeopleMarginMappedOnesDoNot) {
   const std::vector<ScanAt> scans{{scan, car}, {scan, car}};
   RecentObstacleOptions o;
   o.live_margin_m = 1.0;
-  const OccupancyGrid out = withRecentObstacles(stored, scans, car, o, &field);
+  const OccupancyGrid out = withRecentObstacles(stored, scans, kBox, {car}, o, &field);
   const auto occ = [&](double x, double y) { return out.cells[geo.index(geo.col(x), geo.row(y))] == OccupancyGrid::kOccupied; };
   EXPECT_TRUE(occ(7.05, 5.05));   // the person
   EXPECT_TRUE(occ(6.15, 5.05));   // grown by the margin towards the car
@@ -82,11 +96,11 @@ TEST(ReplanObstacles, UnexplainedCellsGrowByThePeopleMarginMappedOnesDoNot) {
   EXPECT_FALSE(occ(5.85, 5.05));  // beyond the margin
   EXPECT_TRUE(occ(2.05, 9.45));   // the wall's return is explained by the map: added, not grown
   EXPECT_FALSE(occ(2.05, 8.95));
-  EXPECT_FALSE(occ(3.05, 5.05));  // the car's clear radius stays free
+  EXPECT_FALSE(occ(3.05, 5.05));  // the car's footprint stays free
   // Without the field (no way to tell the wall from a person) both grow; margin 0 = the old rule.
-  EXPECT_TRUE(withRecentObstacles(stored, scans, car, o).cells[geo.index(geo.col(2.05), geo.row(8.95))] == OccupancyGrid::kOccupied);
+  EXPECT_TRUE(withRecentObstacles(stored, scans, kBox, {car}, o).cells[geo.index(geo.col(2.05), geo.row(8.95))] == OccupancyGrid::kOccupied);
   o.live_margin_m = 0.0;
-  EXPECT_FALSE(withRecentObstacles(stored, scans, car, o, &field).cells[geo.index(geo.col(6.15), geo.row(5.05))] == OccupancyGrid::kOccupied);
+  EXPECT_FALSE(withRecentObstacles(stored, scans, kBox, {car}, o, &field).cells[geo.index(geo.col(6.15), geo.row(5.05))] == OccupancyGrid::kOccupied);
 }
 
 TEST(ReplanObstacles, RecentScansKeepsTheNewestInOrder) {

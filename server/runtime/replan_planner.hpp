@@ -1,0 +1,64 @@
+#pragma once
+// One replan (issue 6 §5 "plan again from the current state to the same goal with the current
+// obstacle map"), the same code in bisnavd's planner worker (app_planner.cpp) and in the scenario
+// runner's autonomous driver, so that each gets the other's fixes:
+//  1. the grid: the stored obstacles plus the recent scans (replan_obstacles.hpp), the footprint
+//     kept clear at the start and at the goal;
+//  2. people margin: cells the stored map does not explain are grown by people_margin_m, then by
+//     half of it, then by 0 when the start is inside it or no path keeps it;
+//  3. with no people margin left, an invalid start (the avoidance may leave the car closer to an
+//     obstacle than the planner's safety margin) is planned again with no safety margin;
+//  4. reverse policy: the CyCab's only laser looks forward; a plan that reverses farther than
+//     max_reverse_m is planned again forward-only; when there is no forward plan the reversing one
+//     is kept only if nobody is remembered around the car (remembered_tracks == 0, the blind-zone
+//     guard, whose static rear check still caps the reverse speed), else the replan fails with
+//     "rejected" (the car holds its place, the monitor asks again after its cooldown).
+//     (students001 seed 6: a 54.8 m all-reverse replan through the crowd, 18 rear contacts;
+//     exec_static seed 1: stuck facing a parked row through 50 rejected replans without the
+//     remembered_tracks exception.)
+// Thread-safety: a pure function of its arguments (plans on its own grids); may run on any thread.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "navigation/kinematics/vehicle_model.hpp"
+#include "navigation/planning/planner.hpp"
+#include "server/runtime/replan_obstacles.hpp"
+
+namespace bisnav {
+
+struct ReplanPolicy {
+  RecentObstacleOptions obstacles;   // live_margin_m is set per attempt from people_margin_m
+  double people_margin_m = 1.0;      // first attempt; then half, then 0
+  double max_reverse_m = 10.0;       // longer reverse driving is planned again forward-only
+};
+
+struct ReplanAttempt {
+  double people_margin_m = 0.0;
+  double safety_margin_m = 0.0;
+  bool forward_only = false;
+  PlanStatus status = PlanStatus::kNoPath;
+  std::string message;
+};
+
+struct ReplanOutcome {
+  PlanResult result;               // the plan in force (status kExact) or why there is none
+  double people_margin_m = 0.0;    // of the attempt that produced `result`
+  double reverse_m = 0.0;          // reverse driving of the first exact plan found (m)
+  bool forward_only = false;       // result is the forward-only re-plan
+  bool rejected_reverse = false;   // an exact plan existed but reversed too far among remembered people
+  std::vector<ReplanAttempt> attempts;  // in order
+};
+
+// Total length driven in reverse along a trajectory (m).
+double reverseLength(const Trajectory& trajectory);
+
+// `stored`: the map's obstacle grid; `stored_field`: its distance field; `scans`: the recent scans
+// with the map pose of R at each; `request`: start (the state when the replan was asked) and goal;
+// `options`: the planner's options (safety margin, budget, limits).
+ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const OccupancyGrid& stored,
+                         const DistanceField& stored_field, const std::vector<ScanAt>& scans, const PlanRequest& request,
+                         const PlannerOptions& options, const ReplanPolicy& policy, int remembered_tracks);
+
+}  // namespace bisnav

@@ -1,0 +1,131 @@
+// planReplan (server/runtime/replan_planner.hpp): the replan policy shared by bisnavd and the
+// scenario runner's autonomous driver - people margin fallback, the footprint kept clear, the
+// reverse policy among remembered pedestrians.
+#include "server/runtime/replan_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "navigation/kinematics/vehicle_params.hpp"
+#include "navigation/mapping/distance_field.hpp"
+
+namespace bisnav {
+namespace {
+
+std::shared_ptr<const VehicleModel> cycab() {
+  auto m = VehicleModel::create(cycabDefaults());
+  EXPECT_TRUE(m.ok());
+  return m.value();
+}
+
+OccupancyGrid grid(double w, double h, double res, std::uint8_t fill) {
+  OccupancyGrid g;
+  g.geometry.width = static_cast<int>(std::lround(w / res));
+  g.geometry.height = static_cast<int>(std::lround(h / res));
+  g.geometry.resolution = res;
+  g.cells.assign(g.geometry.cells(), fill);
+  return g;
+}
+
+void setBox(OccupancyGrid& g, double x0, double y0, double x1, double y1, std::uint8_t v) {
+  for (int r = 0; r < g.geometry.height; ++r)
+    for (int c = 0; c < g.geometry.width; ++c) {
+      const Vec2 p = g.geometry.cellCentre(c, r);
+      if (p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1) g.cells[g.geometry.index(c, r)] = v;
+    }
+}
+
+// A scan with one beam straight ahead of R (laser at R) hitting at `range`, seen twice.
+std::vector<ScanAt> personAhead(const Pose2& car, float range) {
+  auto s = std::make_shared<LaserScan>();
+  s->angle_min = 0.0;
+  s->angle_increment = 0.01f;
+  s->ranges = {range};
+  return {{s, car}, {s, car}};
+}
+
+PlannerOptions options() {
+  PlannerOptions o;
+  o.budget_s = 10.0;
+  o.safety_margin_m = 0.15;
+  return o;
+}
+
+TEST(ReplanPlanner, StartInsideThePeopleMarginFallsBackToHalfThenNone) {
+  const auto model = cycab();
+  OccupancyGrid stored = grid(40.0, 16.0, 0.1, OccupancyGrid::kFree);
+  const DistanceField field = buildDistanceField(stored);
+  const Pose2 car{5.05, 8.05, 0.0};
+  PlanRequest req;
+  req.start = VehicleState{car.x, car.y, car.theta, 0.0, 0.0};
+  req.goal = Pose2{30.05, 8.05, 0.0};
+  // A person 0.55 m in front of the bumper: grown by 1.0 m or 0.5 m it reaches the car's grown box.
+  const ReplanOutcome out = planReplan(model, stored, field, personAhead(car, 2.1f), req, options(), ReplanPolicy{}, 0);
+  ASSERT_EQ(out.result.status, PlanStatus::kExact) << out.result.message;
+  ASSERT_EQ(out.attempts.size(), 3u);
+  EXPECT_EQ(out.attempts[0].status, PlanStatus::kInvalidStart);
+  EXPECT_DOUBLE_EQ(out.attempts[0].people_margin_m, 1.0);
+  EXPECT_EQ(out.attempts[1].status, PlanStatus::kInvalidStart);
+  EXPECT_DOUBLE_EQ(out.attempts[1].people_margin_m, 0.5);
+  EXPECT_DOUBLE_EQ(out.people_margin_m, 0.0);
+  EXPECT_FALSE(out.forward_only);
+  // Nobody in front: the full margin is kept at the first attempt.
+  const ReplanOutcome clear = planReplan(model, stored, field, personAhead(car, 12.0f), req, options(), ReplanPolicy{}, 0);
+  ASSERT_EQ(clear.result.status, PlanStatus::kExact) << clear.result.message;
+  EXPECT_EQ(clear.attempts.size(), 1u);
+  EXPECT_DOUBLE_EQ(clear.people_margin_m, 1.0);
+}
+
+TEST(ReplanPlanner, LongReverseIsRejectedWhenPeopleAreRememberedKeptWhenNobodyIs) {
+  // A room (x < 12) and a 2 m wide dead-end lane (x 12..40) the car stands in, facing the end: the
+  // goal in the room can only be reached by reversing about 20 m down the lane.
+  const auto model = cycab();
+  OccupancyGrid stored = grid(44.0, 16.0, 0.1, OccupancyGrid::kOccupied);
+  setBox(stored, 0.5, 0.5, 12.0, 15.5, OccupancyGrid::kFree);
+  setBox(stored, 12.0, 7.0, 40.0, 9.0, OccupancyGrid::kFree);
+  const DistanceField field = buildDistanceField(stored);
+  PlanRequest req;
+  req.start = VehicleState{30.05, 8.0, 0.0, 0.0, 0.0};
+  req.goal = Pose2{5.0, 8.0, M_PI};
+  ReplanPolicy policy;
+  policy.max_reverse_m = 10.0;
+  const ReplanOutcome kept = planReplan(model, stored, field, {}, req, options(), policy, 0);
+  ASSERT_EQ(kept.result.status, PlanStatus::kExact) << kept.result.message;
+  EXPECT_GT(kept.reverse_m, 10.0);
+  EXPECT_FALSE(kept.forward_only);
+  EXPECT_FALSE(kept.rejected_reverse);
+  EXPECT_GT(reverseLength(kept.result.trajectory), 10.0);
+  const ReplanOutcome rejected = planReplan(model, stored, field, {}, req, options(), policy, 2);
+  EXPECT_EQ(rejected.result.status, PlanStatus::kNoPath);
+  EXPECT_TRUE(rejected.rejected_reverse);
+  EXPECT_TRUE(rejected.result.trajectory.samples.empty());
+  EXPECT_NE(rejected.result.message.find("rejected: reverses"), std::string::npos) << rejected.result.message;
+  EXPECT_TRUE(rejected.attempts.back().forward_only);
+  EXPECT_NE(rejected.attempts.back().status, PlanStatus::kExact);
+  // A limit above the reverse length keeps it among people too.
+  policy.max_reverse_m = 1000.0;
+  EXPECT_EQ(planReplan(model, stored, field, {}, req, options(), policy, 2).result.status, PlanStatus::kExact);
+}
+
+TEST(ReplanPlanner, AForwardAlternativeReplacesALongReverse) {
+  // Open ground, goal 20 m behind the car facing the same way: the plan of least cost reverses
+  // 20 m; with the limit the forward-only plan (a loop) is taken instead, even among people.
+  const auto model = cycab();
+  OccupancyGrid stored = grid(60.0, 30.0, 0.1, OccupancyGrid::kFree);
+  const DistanceField field = buildDistanceField(stored);
+  PlanRequest req;
+  req.start = VehicleState{40.0, 15.0, 0.0, 0.0, 0.0};
+  req.goal = Pose2{20.0, 15.0, 0.0};
+  ReplanPolicy policy;
+  policy.max_reverse_m = 2.0;
+  const ReplanOutcome out = planReplan(model, stored, field, {}, req, options(), policy, 3);
+  ASSERT_EQ(out.result.status, PlanStatus::kExact) << out.result.message;
+  EXPECT_GT(out.reverse_m, policy.max_reverse_m);  // the search's plan of least cost reverses straight back
+  EXPECT_TRUE(out.forward_only);
+  EXPECT_FALSE(out.rejected_reverse);
+  EXPECT_DOUBLE_EQ(reverseLength(out.result.trajectory), 0.0);
+}
+
+}  // namespace
+}  // namespace bisnav
