@@ -91,6 +91,17 @@ void CollisionMonitor::update(double t, const std::vector<Vec2>& footprint, doub
   std::set<int> pnow;
   const Vec2 c0 = footprint.front();
   for (const auto& p : pedestrians) {
+    {
+      auto it = seen_.find(p.id);
+      if (it == seen_.end()) {
+        seen_[p.id] = {t, t, p.position};
+      } else {
+        // Gone for a while, or a jump no walker makes (a replay restarting its track): a new appearance.
+        if (t - it->second.last_t > 0.25 || (p.position - it->second.last).norm() > 0.5) it->second.appeared = t;
+        it->second.last_t = t;
+        it->second.last = p.position;
+      }
+    }
     if ((p.position - c0).norm() > ped_search_ + 5.0) continue;
     const double d = polygonCircleDistance(footprint, p.position, p.radius);
     const double dc = std::max(0.0, d);
@@ -112,6 +123,8 @@ void CollisionMonitor::update(double t, const std::vector<Vec2>& footprint, doub
                                    : std::abs(car_speed);
         ev.pedestrian_closing_speed = -p.velocity.dot(g.normal);
         ev.at_fault = ev.car_closing_speed > closing_speed_;
+        ev.pedestrian_present_s = t - seen_[p.id].appeared;
+        if (ev.at_fault && ev.pedestrian_present_s < fresh_s_) ++ped_fault_fresh_;
         ++ped_count_;
         if (moving) ++ped_moving_;
         if (ev.at_fault) ++ped_fault_;

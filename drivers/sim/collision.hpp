@@ -20,6 +20,7 @@
 //
 // Tracks the minimum clearance (m, >= 0) to pedestrians and to static obstacles over the run
 // (static clearance searched up to static_search m). Single-threaded.
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -40,6 +41,7 @@ struct CollisionEvent {
   double pedestrian_closing_speed = 0.0;  // m/s, -v_ped . n (> 0 = the pedestrian moved towards the car)
   Vec2 contact_point = Vec2::Zero();  // q, map frame
   Vec2 normal = Vec2::Zero();         // n, car -> pedestrian
+  double pedestrian_present_s = -1.0; // s the pedestrian had been in the world (pedestrians; see pedestrianAtFaultFresh)
 };
 
 // Contact geometry of a pedestrian circle and the car footprint: nearest boundary point and the
@@ -73,6 +75,13 @@ class CollisionMonitor {
   int pedestrianCollisions() const { return ped_count_; }
   int pedestrianAtFault() const { return ped_fault_; }
   int pedestrianWhileMoving() const { return ped_moving_; }  // the former rule, for comparison
+  // Diagnosis (session 5), not a different rule: at-fault contacts with a pedestrian who had been in the
+  // world for less than fresh_s (default 2 s ~ the car's stopping time from 1.5 m/s) when the contact began.
+  // A replayed pedestrian appears where his recorded track starts (or restarts: loop, or a jump of more
+  // than 0.5 m between two updates), which can be next to the car; no controller can stop for someone
+  // who materialises inside its stopping distance.
+  int pedestrianAtFaultFresh() const { return ped_fault_fresh_; }
+  void setFreshSeconds(double s) { fresh_s_ = s; }
   // Minimum clearances so far; negative = never within the search range.
   double minPedestrianClearance() const { return min_ped_; }
   double minStaticClearance() const { return min_static_; }
@@ -84,7 +93,13 @@ class CollisionMonitor {
   double moving_speed_, static_search_, ped_search_, closing_speed_;
   std::set<std::pair<int, int>> static_contacts_;  // (cylinder?1:0, index)
   std::set<int> ped_contacts_;
-  int static_count_ = 0, static_fault_ = 0, ped_count_ = 0, ped_fault_ = 0, ped_moving_ = 0;
+  int static_count_ = 0, static_fault_ = 0, ped_count_ = 0, ped_fault_ = 0, ped_moving_ = 0, ped_fault_fresh_ = 0;
+  double fresh_s_ = 2.0;
+  struct Seen {
+    double appeared = 0.0, last_t = 0.0;
+    Vec2 last = Vec2::Zero();
+  };
+  std::map<int, Seen> seen_;  // per pedestrian id: when it (re)appeared
   double min_ped_ = -1.0, min_static_ = -1.0;
   std::vector<CollisionEvent> events_, new_events_;
   std::vector<Vec2> prev_footprint_;

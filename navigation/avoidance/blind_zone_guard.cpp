@@ -37,6 +37,40 @@ void BlindZoneGuard::observe(const MovingObstacleTracker& tracker, double now) {
   }
 }
 
+void BlindZoneGuard::forgetSeenFree(const LaserScan& scan, const Pose2& map_from_vehicle,
+                                    const Pose2& vehicle_from_laser, double now) {
+  if (!opt_.enabled || scan.size() < 2 || !(scan.angle_increment > 0.0)) return;
+  const Pose2 laser_from_map = (map_from_vehicle * vehicle_from_laser).inverse();
+  const double a_max = scan.angle(scan.size() - 1);
+  int w = 0;
+  for (int i = 0; i < count_; ++i) {
+    const Entry& e = entries_[static_cast<std::size_t>(i)];
+    bool seen_free = false;
+    if (e.seen < scan.stamp - 1e-6) {
+      const double age = std::max(0.0, now - e.seen);
+      const Vec2 q = laser_from_map * (e.position + e.velocity * std::min(age, opt_.horizon_s));
+      const double rho = opt_.radius + std::min(opt_.max_spread, opt_.spread_mps * age);
+      const double r = q.norm();
+      if (r > rho + 0.1 && r + rho < static_cast<double>(scan.range_max)) {
+        const double b = std::atan2(q.y(), q.x()), half = std::asin(std::min(1.0, rho / r));
+        if (b - half >= scan.angle_min && b + half <= a_max) {
+          const auto i0 = static_cast<std::size_t>(std::floor((b - half - scan.angle_min) / scan.angle_increment));
+          const auto i1 = std::min(scan.size() - 1,
+                                   static_cast<std::size_t>(std::ceil((b + half - scan.angle_min) / scan.angle_increment)));
+          seen_free = true;
+          for (std::size_t k = i0; k <= i1 && seen_free; ++k) {
+            const float rk = scan.ranges[k];
+            // No return at all (NaN / beyond range_max) = free; a return nearer than the disc's far side = maybe it.
+            if (std::isfinite(rk) && rk < scan.range_max && static_cast<double>(rk) < r + rho) seen_free = false;
+          }
+        }
+      }
+    }
+    if (!seen_free) entries_[static_cast<std::size_t>(w++)] = e;
+  }
+  count_ = w;
+}
+
 double BlindZoneGuard::rearClearance(const Pose2& map_from_vehicle, double now) const {
   if (!opt_.enabled) return kFree;
   const Pose2 vehicle_from_map = map_from_vehicle.inverse();

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "navigation/core/grid.hpp"
+#include "navigation/core/laser_scan.hpp"
 #include "navigation/core/pose2.hpp"
 #include "navigation/perception/tracks.hpp"
 
@@ -51,6 +52,12 @@ class BlindZoneGuard {
 
   // After each tracker update: remember / refresh every confirmed track (last seen = track.stamp).
   void observe(const MovingObstacleTracker& tracker, double now);
+  // Negative evidence (session 5): forget every remembered sighting not refreshed by this scan whose
+  // whole uncertainty disc (predicted position now, radius + spread) lies in the laser's field and was
+  // seen through (every beam across the disc returns beyond it, or nothing): the pedestrian is not
+  // there (a replayed pedestrian whose data ended, a track lost in the open). Sightings beside or
+  // behind the car, or occluded, are kept. Call after observe() with the same scan.
+  void forgetSeenFree(const LaserScan& scan, const Pose2& map_from_vehicle, const Pose2& vehicle_from_laser, double now);
   // Free distance (m) behind the rear bumper along the car's axis to the nearest remembered obstacle
   // in the corridor; kFree when none.
   double rearClearance(const Pose2& map_from_vehicle, double now) const;
@@ -60,17 +67,23 @@ class BlindZoneGuard {
   double limitReverse(double v, double clearance) const { return limitReverse(v, clearance, opt_.stop_distance); }
   double limitReverse(double v, double clearance, double stop_distance) const;
   int remembered() const { return count_; }
+  double rearX() const { return rear_x_; }
+  double halfWidth() const { return half_width_; }
   const BlindZoneOptions& options() const { return opt_; }
 
   static constexpr double kFree = 1e9;
 
- private:
+  // A remembered sighting (map frame): the track's position / velocity when last matched at `seen`.
   struct Entry {
     std::uint32_t id = 0;
     Vec2 position = Vec2::Zero();
     Vec2 velocity = Vec2::Zero();
     double seen = 0.0;
   };
+  // i in [0, remembered()); includes the tracks matched in the last scan (seen = their stamp).
+  const Entry& entry(int i) const { return entries_[static_cast<std::size_t>(i)]; }
+
+ private:
   BlindZoneOptions opt_;
   double rear_x_, half_width_;
   std::vector<Entry> entries_;  // capacity options.capacity

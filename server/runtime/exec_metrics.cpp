@@ -66,6 +66,8 @@ void ExecMetrics::add(double t, double dt, const VehicleState& truth, const Tick
       const double j = (a - prev_a_) / dt;
       (up ? j_up_ : j_brake_) = std::max(up ? j_up_ : j_brake_, std::fabs(j));
       if (slowed_) (up ? as_j_up_ : as_j_brake_) = std::max(up ? as_j_up_ : as_j_brake_, std::fabs(j));
+      const bool burst = up && j * truth.v > 0.0;
+      if (slowed_) (burst ? as_j_burst_ : as_j_other_) = std::max(burst ? as_j_burst_ : as_j_other_, std::fabs(j));
     }
     prev_a_ = a;
     have_a_ = true;
@@ -122,7 +124,11 @@ void ExecMetrics::write(nlohmann::json& m, std::uint64_t replans, bool reached) 
   m["after_slowdown"] = {{"slowdowns", slowdowns_}, {"speedup_max", as_a_up_}, {"brake_max", as_a_brake_},
                          {"jerk_speedup_max", as_j_up_}, {"jerk_brake_max", as_j_brake_},
                          {"within_limits", as_a_up_ <= lt.a_max * 1.05 && as_j_up_ <= lt.j_max * 1.05 &&
-                                               as_a_brake_ <= lt.a_brake_max * 1.05 && as_j_brake_ <= lt.j_brake_max * 1.05}};
+                                               as_a_brake_ <= lt.a_brake_max * 1.05 && as_j_brake_ <= lt.j_brake_max * 1.05},
+                         {"jerk_burst_max", as_j_burst_}, {"jerk_other_max", as_j_other_},
+                         {"within_limits_bursts", as_a_up_ <= lt.a_max * 1.05 && as_j_burst_ <= lt.j_max * 1.05 &&
+                                                      as_a_brake_ <= lt.a_brake_max * 1.05 &&
+                                                      as_j_other_ <= lt.j_brake_max * 1.05}};
   m["tick_us"] = percentiles(tick_us_);
   m["tick_cpu_us"] = percentiles(tick_cpu_us_);
   m["localiser_us"] = percentiles(loc_us_);

@@ -10,6 +10,10 @@
 //     (vehicle a_max / j_max vs the limiter's a_brake_max / j_brake_max).
 //   after_slowdown: the same maxima restricted to the ticks after the first avoidance slow-down
 //     (avoided.v < 0.8 desired.v - 0.05), i.e. the catch-up the time control must keep smooth.
+//     Their jerk is classified by the acceleration's sign (a v > 0 = speed-up, the former figure
+//     `within_limits`) and, session 5, by what the jerk does: a BURST sample raises a speed-up
+//     (a v > 0 and j v > 0) and is held to j_max; ending a speed-up or releasing a brake is bounded by
+//     the braking jerk (`within_limits_bursts`, `jerk_burst_max`).
 //   tick_us / localiser_us: wall time (not deterministic), p50 / p99 / max; tick_cpu_us: the control
 //     thread's CPU time in the tick (excludes preemption by other processes on a loaded machine).
 // Not thread-safe (the driver's thread).
@@ -56,7 +60,7 @@ class ExecMetrics {
   bool slowed_ = false;
   std::size_t slowdowns_ = 0;
   bool in_slowdown_ = false;
-  double as_a_up_ = 0.0, as_a_brake_ = 0.0, as_j_up_ = 0.0, as_j_brake_ = 0.0;
+  double as_a_up_ = 0.0, as_a_brake_ = 0.0, as_j_up_ = 0.0, as_j_brake_ = 0.0, as_j_burst_ = 0.0, as_j_other_ = 0.0;
   double loc_ss_ = 0.0, loc_max_ = 0.0;
   std::size_t loc_n_ = 0;
   std::vector<double> tick_us_, tick_cpu_us_, loc_us_;

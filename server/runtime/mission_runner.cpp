@@ -81,6 +81,13 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
                for (const Vec2& c : model_->params().footprint) w = std::max(w, std::fabs(c.y()));
                return w;
              }()),
+      governor_(options.governor,
+                [&] {
+                  double x = 0.0;
+                  for (const Vec2& c : model_->params().footprint) x = std::max(x, c.x());
+                  return x;
+                }(),
+                blind_.rearX(), blind_.halfWidth()),
       monitor_(options.replan),
       limiter_(options.limits),
       grid_(avoidance_.makeDisplayGrid()) {
@@ -128,6 +135,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   tel_.stop = StopReason::kNone;
   tel_.replan = ReplanReason::kNone;
   tel_.has_distribution = false;
+  tel_.governor_cap = 1e9;
 
   // 1. Hand-over of a new plan (a pointer swap; the old trajectory is released here).
   bool new_plan = false;
@@ -179,6 +187,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       sectors_relieved_ = sectors_raw_;
     }
     blind_.observe(tracker_, now);
+    blind_.forgetSeenFree(*scan, pose, scan->vehicle_from_laser, now);
     vehicle_from_laser_ = scan->vehicle_from_laser;
   }
   // The avoidance input is chosen after the selector (step 6): relieved sectors only while the car is on
@@ -253,6 +262,10 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       avoided.v = blind_.limitReverse(avoided.v, rs, blind_.options().static_stop_distance);
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, rs);
     }
+    // Pedestrians (seen now or remembered): the car must be able to stop before they can reach it.
+    const GovernorResult g = governor_.limit(avoided.v, blind_, pose, now);
+    avoided.v = g.v;
+    tel_.governor_cap = g.limited ? g.cap : 1e9;
     // Stop band: the sub-models scale V_d (mu_V = V_d sig(D)), so with a pedestrian at contact and a
     // high desired speed the argmax still creeps at ~0.05 m/s (a moving car at contact). Once the
     // avoidance has braked below avoidance_stop_speed, hold the car still.

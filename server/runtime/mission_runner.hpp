@@ -18,7 +18,9 @@
 // plan the planner cleared) the returns the static map explains relieved (static_relief.hpp); the
 // tracker sees only unmapped returns; then the moving-obstacle prediction shortens the sectors.
 // Reversing (the laser looks forward only): the avoided speed is capped by the blind-zone guard
-// (blind_zone_guard.hpp) from the tracks seen before they left the laser's field.
+// (blind_zone_guard.hpp) from the tracks seen before they left the laser's field. Either way the
+// pedestrian governor (pedestrian_governor.hpp) then caps |V| so the car can stop before a tracked or
+// remembered pedestrian can reach its leading face (then the stop band).
 // Memory: every buffer is allocated in the constructor and start(); tick() does NOT allocate (checked
 // by tests/unit/control/mission_runner_alloc_test.cpp with a counting global operator new) as long as
 // the Localiser does not (OdometryLocaliser does not; a SLAM localiser allocates per scan - see
@@ -33,6 +35,7 @@
 
 #include "navigation/avoidance/bayesian_avoidance.hpp"
 #include "navigation/avoidance/blind_zone_guard.hpp"
+#include "navigation/avoidance/pedestrian_governor.hpp"
 #include "navigation/avoidance/static_relief.hpp"
 #include "navigation/control/command_limiter.hpp"
 #include "navigation/control/control_law_selector.hpp"
@@ -91,6 +94,7 @@ struct MissionRunnerOptions {
   AvoidanceOptions avoidance;
   TrackerOptions tracker;
   BlindZoneOptions blind_zone;         // reverse speed cap from remembered tracks (blind_zone_guard.hpp)
+  PedestrianGovernorOptions governor;  // |V| so the car can stop before any tracked pedestrian reaches it (pedestrian_governor.hpp)
   SelectorOptions selector;
   FlatLawOptions flat_law = [] {
     FlatLawOptions o;
@@ -138,6 +142,7 @@ struct TickTelemetry {
   double min_ttc_s = 1e9;
   double rear_clear_m = 1e9;              // blind-zone guard: free distance behind the rear bumper
   int remembered_tracks = 0;
+  double governor_cap = 1e9;              // m/s, |V| the pedestrian governor allowed (1e9 = not limiting)
   bool has_distribution = false;
   int dist_v = 0, dist_phi = 0;
   std::array<float, kMaxGrid> distribution{};
@@ -164,7 +169,12 @@ class MissionRunner {
   const TickTelemetry& lastTelemetry() const { return tel_; }  // control thread only
   bool arrived() const { return arrived_; }
   void requestDistribution(bool on) { want_distribution_.store(on, std::memory_order_relaxed); }
-  void setPrediction(bool on) { tracker_.setPredict(on); }
+  // Observed pedestrian motion on / off: the sectors' TTC shortening (tracks.hpp) and the governor's
+  // constant-velocity prediction (off: every tracked pedestrian is predicted standing, with the accel bound).
+  void setPrediction(bool on) {
+    tracker_.setPredict(on);
+    governor_.setUseVelocity(on);
+  }
   // The static map the plans are made on (navigation/avoidance/static_relief.hpp): returns it explains
   // enter the avoidance relieved. nullptr (default) = every return raw. Control thread, before ticking.
   void setStaticMap(std::shared_ptr<const DistanceField> field) { static_map_ = std::move(field); }
@@ -190,6 +200,7 @@ class MissionRunner {
   BayesianAvoidance avoidance_;
   MovingObstacleTracker tracker_;
   BlindZoneGuard blind_;
+  PedestrianGovernor governor_;
   ReplanMonitor monitor_;
   CommandLimiter limiter_;
   DistributionGrid grid_;

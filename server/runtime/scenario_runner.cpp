@@ -166,6 +166,7 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
         nlohmann::json ev{{"type", "collision"}, {"t", r4(e.t)}, {"what", e.what}, {"id", e.id},
                           {"at_fault", e.at_fault}, {"car_speed", r4(e.car_speed)},
                           {"while_moving", e.while_moving}, {"car_closing_speed", r4(e.car_closing_speed)},
+                          {"pedestrian_present_s", r4(e.pedestrian_present_s)},
                           {"pedestrian_closing_speed", r4(e.pedestrian_closing_speed)},
                           {"contact", {r4(e.contact_point.x()), r4(e.contact_point.y())}},
                           {"normal", {r4(e.normal.x()), r4(e.normal.y())}}};
@@ -198,7 +199,8 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
                      {"static_at_fault", col.staticAtFault()},
                      {"pedestrian", col.pedestrianCollisions()},
                      {"pedestrian_at_fault", col.pedestrianAtFault()},
-                     {"pedestrian_while_moving", col.pedestrianWhileMoving()}};
+                     {"pedestrian_while_moving", col.pedestrianWhileMoving()},
+                     {"pedestrian_at_fault_fresh", col.pedestrianAtFaultFresh()}};
   auto clr = [](double v) { return v < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
   m["min_clearance_m"] = {{"pedestrian", clr(col.minPedestrianClearance())}, {"static", clr(col.minStaticClearance())}};
   m["end_reason"] = end_reason;

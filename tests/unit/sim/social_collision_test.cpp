@@ -114,6 +114,31 @@ TEST(SimCollision, MovingCarHittingPedestrianIsAtFault) {
   EXPECT_TRUE(mon.events()[0].at_fault);
 }
 
+TEST(SimCollision, AtFaultWithAPedestrianWhoJustAppearedIsCountedAsFresh) {
+  WorldSpec s;
+  auto w = World::create(s);
+  ASSERT_TRUE(w.ok());
+  // Standing ahead from t = 0; the front (x + 1) reaches his disc (5 - 0.25) at t = 3.75-3.8 s: at fault, not fresh.
+  CollisionMonitor seen;
+  Pedestrian p;
+  p.id = 7;
+  p.position = Vec2(5.0, 0.0);
+  for (int k = 0; k <= 40; ++k) seen.update(0.1 * k, carAt(0.1 * k, 0.0), 1.0, **w, {p});
+  EXPECT_EQ(seen.pedestrianAtFault(), 1);
+  EXPECT_EQ(seen.pedestrianAtFaultFresh(), 0);
+  ASSERT_EQ(seen.events().size(), 1u);
+  EXPECT_NEAR(seen.events()[0].pedestrian_present_s, 3.8, 0.06);
+  // The same pedestrian appears (a replay restarting its track: a 3 m jump) 0.3 m ahead of the front.
+  CollisionMonitor fresh;
+  for (int k = 0; k <= 40; ++k) {
+    p.position = k < 20 ? Vec2(8.0, 3.0) : Vec2(3.3, 0.0);
+    fresh.update(0.1 * k, carAt(0.1 * k, 0.0), 1.0, **w, {p});
+  }
+  EXPECT_EQ(fresh.pedestrianAtFault(), 1);
+  EXPECT_EQ(fresh.pedestrianAtFaultFresh(), 1);
+  EXPECT_LT(fresh.events()[0].pedestrian_present_s, 0.5);
+}
+
 TEST(SimCollision, PedestrianWalkingIntoStoppedCarIsNotAtFault) {
   WorldSpec s;
   auto w = World::create(s);

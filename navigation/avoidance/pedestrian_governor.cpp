@@ -1,0 +1,78 @@
+// Pedestrian speed governor (see pedestrian_governor.hpp).
+#include "navigation/avoidance/pedestrian_governor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bisnav {
+
+PedestrianGovernor::PedestrianGovernor(const PedestrianGovernorOptions& options, double front_x, double rear_x,
+                                       double half_width)
+    : opt_(options), front_x_(front_x), rear_x_(rear_x), half_width_(half_width) {
+  opt_.samples = std::max(1, opt_.samples);
+  opt_.iterations = std::max(1, opt_.iterations);
+}
+
+bool PedestrianGovernor::conflict(double u, double sign, const BlindZoneGuard& memory, const Pose2& vehicle_from_map,
+                                  double now, int* count) const {
+  const double big_t = opt_.lag_s + u / opt_.decel;
+  const double c = std::cos(vehicle_from_map.theta), s = std::sin(vehicle_from_map.theta);
+  bool any = false;
+  for (int i = 0; i < memory.remembered(); ++i) {
+    const BlindZoneGuard::Entry& e = memory.entry(i);
+    const double age = std::max(0.0, now - e.seen);
+    if (sign > 0.0 && age > opt_.forward_fresh_s) continue;
+    const Vec2 p = vehicle_from_map * e.position;                                   // R frame
+    const Vec2 w = opt_.use_velocity ? Vec2(c * e.velocity.x() - s * e.velocity.y(), s * e.velocity.x() + c * e.velocity.y())
+                                     : Vec2::Zero();
+    const double rho0 = opt_.radius + opt_.margin + std::min(opt_.max_spread, opt_.spread_mps * age);
+    bool hit = false;
+    for (int k = 0; k <= opt_.samples && !hit; ++k) {
+      const double t = big_t * k / opt_.samples;
+      const double tb = std::max(0.0, t - opt_.lag_s);
+      const double travel = u * std::min(t, opt_.lag_s) + u * tb - 0.5 * opt_.decel * tb * tb;
+      const Vec2 q = p + w * std::min(age + t, opt_.horizon_s);
+      const double rho = rho0 + 0.5 * opt_.accel * t * t;
+      if (std::fabs(q.y()) > half_width_ + opt_.lateral_margin + rho) continue;
+      // Along the direction of motion: the face at x_lead, the zone [x_lead - depth, x_lead] (forward).
+      const double ahead = sign > 0.0 ? q.x() - (front_x_ + travel) : (rear_x_ - travel) - q.x();
+      hit = ahead <= rho && ahead >= -opt_.face_depth - rho;
+    }
+    if (hit) {
+      any = true;
+      if (!count) return true;
+      ++*count;
+    }
+  }
+  return any;
+}
+
+GovernorResult PedestrianGovernor::limit(double v, const BlindZoneGuard& memory, const Pose2& map_from_vehicle,
+                                         double now) const {
+  GovernorResult r;
+  r.v = v;
+  r.cap = std::fabs(v);
+  if (!opt_.enabled || v == 0.0 || !std::isfinite(v) || memory.remembered() == 0) return r;
+  const Pose2 vehicle_from_map = map_from_vehicle.inverse();
+  const double sign = v > 0.0 ? 1.0 : -1.0;
+  const double u_in = std::fabs(v);
+  int n = 0;
+  if (!conflict(u_in, sign, memory, vehicle_from_map, now, &n)) return r;
+  r.conflicts = n;
+  double lo = 0.0, hi = u_in;
+  if (conflict(0.0, sign, memory, vehicle_from_map, now, nullptr)) {
+    hi = 0.0;  // someone can reach the face within the dead time alone: stop
+  } else {
+    for (int it = 0; it < opt_.iterations; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (conflict(mid, sign, memory, vehicle_from_map, now, nullptr) ? hi : lo) = mid;
+    }
+  }
+  r.cap = lo;
+  if (r.cap < opt_.stop_speed) r.cap = 0.0;
+  r.v = sign * std::min(u_in, r.cap);
+  r.limited = true;
+  return r;
+}
+
+}  // namespace bisnav

@@ -1,0 +1,113 @@
+// Pedestrian governor (forward / reverse speed cap so the car can stop before a tracked pedestrian can
+// reach its leading face) and the blind-zone guard's negative evidence (forgetSeenFree).
+#include "navigation/avoidance/pedestrian_governor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace bisnav {
+namespace {
+
+// A scan of a disc of radius 0.25 m at p (laser = vehicle frame); no disc when p is not finite.
+LaserScan scanWithDisc(const Vec2& p, double stamp) {
+  LaserScan s;
+  s.stamp = stamp;
+  s.angle_min = -M_PI / 2;
+  s.angle_increment = M_PI / 360;
+  s.ranges.assign(361, std::nanf(""));
+  if (!std::isfinite(p.x())) return s;
+  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
+    const double a = s.angle(i);
+    const Vec2 u(std::cos(a), std::sin(a));
+    const double b = u.dot(p), c = p.squaredNorm() - 0.0625;
+    const double disc = b * b - c;
+    if (disc >= 0 && b > 0) s.ranges[i] = static_cast<float>(b - std::sqrt(disc));
+  }
+  return s;
+}
+
+constexpr double kFront = 1.55, kRear = -0.35, kHalf = 0.6;
+
+// A pedestrian at p0 walking at w, tracked for 1 s (map = vehicle frame at the origin, t = 0..1 s).
+struct Walker {
+  MovingObstacleTracker tracker;
+  BlindZoneGuard guard{BlindZoneOptions{}, kRear, kHalf};
+  Walker(const Vec2& p0, const Vec2& w) {
+    for (int k = 0; k <= 10; ++k) {
+      const double t = 0.1 * k;
+      tracker.update(scanWithDisc(p0 + w * t, t), Pose2{});
+      guard.observe(tracker, t);
+    }
+  }
+};
+
+TEST(PedestrianGovernor, StandingPedestrianAheadCapsSoTheCarStopsBeforeHim) {
+  Walker s(Vec2(5.0, 0.0), Vec2::Zero());
+  ASSERT_EQ(s.guard.remembered(), 1);
+  const PedestrianGovernor g(PedestrianGovernorOptions{}, kFront, kRear, kHalf);
+  const GovernorResult r = g.limit(1.5, s.guard, Pose2{}, 1.0);
+  EXPECT_TRUE(r.limited);
+  EXPECT_GT(r.v, 0.3);
+  EXPECT_LT(r.v, 1.5);
+  // The capped stop ends before the pedestrian's disc (model radius + margin + 0.5 accel T^2).
+  const PedestrianGovernorOptions& o = g.options();
+  const double big_t = o.lag_s + r.v / o.decel;
+  const double ahead = s.tracker.track(0).position.x() - kFront;
+  EXPECT_LE(g.stoppingDistance(r.v), ahead - o.radius - o.margin - 0.5 * o.accel * big_t * big_t + 1e-3);
+  // Reverse is not limited by someone ahead of the car.
+  EXPECT_FALSE(g.limit(-0.8, s.guard, Pose2{}, 1.0).limited);
+  // Close in front: stop.
+  EXPECT_EQ(g.limit(1.0, s.guard, Pose2{3.0, 0.0, 0.0}, 1.0).v, 0.0);
+}
+
+TEST(PedestrianGovernor, CrossingPedestrianSlowsTheCarButNotOneWalkingAway) {
+  const PedestrianGovernor g(PedestrianGovernorOptions{}, kFront, kRear, kHalf);
+  // 2 m ahead of the front bumper and 2 m to the left, crossing towards the car's path at 1.3 m/s.
+  Walker crossing(Vec2(kFront + 2.0, 2.0 + 1.3), Vec2(0.0, -1.3));
+  ASSERT_EQ(crossing.guard.remembered(), 1);
+  const GovernorResult r = g.limit(1.4, crossing.guard, Pose2{}, 1.0);
+  EXPECT_TRUE(r.limited);
+  EXPECT_LT(r.v, 1.0);
+  // The same pedestrian walking away from the path is no constraint.
+  Walker away(Vec2(kFront + 2.0, 2.0 - 1.3), Vec2(0.0, 1.3));
+  EXPECT_FALSE(g.limit(1.4, away.guard, Pose2{}, 1.0).limited);
+}
+
+TEST(PedestrianGovernor, BesideTheCarAndOldSightingsDoNotLimitForward) {
+  const PedestrianGovernor g(PedestrianGovernorOptions{}, kFront, kRear, kHalf);
+  // Standing 1.6 m to the left of the car's middle: a car driving straight cannot close on him.
+  Walker side(Vec2(0.6, 1.6), Vec2::Zero());
+  ASSERT_EQ(side.guard.remembered(), 1);
+  EXPECT_FALSE(g.limit(1.0, side.guard, Pose2{}, 1.0).limited);
+  // A sighting 5 m ahead but 3 s old: forward ignores it (the front laser would see him), reverse
+  // towards it (car turned around) is capped.
+  Walker old(Vec2(5.0, 0.0), Vec2::Zero());
+  EXPECT_FALSE(g.limit(1.0, old.guard, Pose2{}, 4.0).limited);
+  const GovernorResult rev = g.limit(-1.0, old.guard, Pose2{2.5, 0.0, M_PI}, 4.0);
+  EXPECT_TRUE(rev.limited);
+  EXPECT_GT(rev.v, -1.0);
+  PedestrianGovernorOptions off;
+  off.enabled = false;
+  EXPECT_EQ(PedestrianGovernor(off, kFront, kRear, kHalf).limit(1.0, old.guard, Pose2{4.0, 0.0, 0.0}, 1.0).v, 1.0);
+}
+
+TEST(BlindZoneGuard, ForgetsASightingWhoseDiscWasSeenEmpty) {
+  // Seen walking towards the car, then the pedestrian is gone (a replay ends) in full view.
+  Walker s(Vec2(6.0, 0.5), Vec2(-1.0, 0.0));
+  ASSERT_EQ(s.guard.remembered(), 1);
+  const LaserScan empty = scanWithDisc(Vec2(NAN, NAN), 1.2);
+  s.guard.forgetSeenFree(empty, Pose2{}, Pose2{}, 1.2);
+  EXPECT_EQ(s.guard.remembered(), 0);
+  // Occluded: a return in front of the predicted disc keeps it.
+  Walker o(Vec2(6.0, 0.5), Vec2(-1.0, 0.0));
+  o.guard.forgetSeenFree(scanWithDisc(Vec2(2.0, 0.45), 1.2), Pose2{}, Pose2{}, 1.2);
+  EXPECT_EQ(o.guard.remembered(), 1);
+  // Out of the field (the car turned away): kept.
+  Walker b(Vec2(6.0, 0.5), Vec2(-1.0, 0.0));
+  b.guard.forgetSeenFree(empty, Pose2{0.0, 0.0, M_PI}, Pose2{}, 1.2);
+  EXPECT_EQ(b.guard.remembered(), 1);
+}
+
+}  // namespace
+}  // namespace bisnav
