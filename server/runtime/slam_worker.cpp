@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <vector>
 #include <utility>
 #include <cmath>
 
@@ -13,6 +16,7 @@
 #include "navigation/slam/odometry_prediction.hpp"
 #include "server/runtime/odometry_history.hpp"
 #include "server/runtime/scan_observations.hpp"
+#include "server/runtime/thread_priority.hpp"
 
 namespace bisnav {
 
@@ -30,6 +34,7 @@ struct SlamWorker::Impl {
       : model(std::move(m)),
         opt(o),
         odo(model->wheelbase(), [mm = model](double phi) { return mm->rearSteer(phi); }) {
+    ring.resize(std::max<std::size_t>(1, opt.queue_max));
     SlamOptions so;
     so.sensor_range_m = opt.sensor_range_m;
     slam = makeLandmarkSlam(opt.filter, so);
@@ -61,10 +66,12 @@ struct SlamWorker::Impl {
   OdometryHistory history;  // (t, odom pose) of the last ticks
   double last_assoc_t = -1e9;
 
-  // ---- shared (mu)
-  mutable std::mutex mu;
-  std::condition_variable cv, idle_cv;
-  std::deque<Item> q;
+  // ---- shared (mu: priority-inheriting, the control thread posts under it while this worker runs
+  // at a lower priority; a fixed ring, so post() does not allocate)
+  mutable PiMutex mu;
+  std::condition_variable_any cv, idle_cv;
+  std::vector<Item> ring;  // capacity opt.queue_max, sized at construction
+  std::size_t head = 0, count = 0;
   bool busy = false, stop = false;
   SlamEstimate est;
   // Requests applied by the worker at its next item (mu).
@@ -83,10 +90,12 @@ struct SlamWorker::Impl {
         std::unique_lock lk(mu);
         busy = false;
         idle_cv.notify_all();
-        cv.wait(lk, [this] { return stop || !q.empty(); });
+        cv.wait(lk, [this] { return stop || count > 0; });
         if (stop) return;
-        it = std::move(q.front());
-        q.pop_front();
+        it = std::move(ring[head]);
+        ring[head] = Item{};
+        head = (head + 1) % ring.size();
+        --count;
         busy = true;
       }
       process(it);
@@ -176,7 +185,7 @@ struct SlamWorker::Impl {
   void waitIdle(double timeout_s) {
     std::unique_lock lk(mu);
     idle_cv.wait_for(lk, std::chrono::duration<double>(timeout_s), [this] {
-      return q.empty() && !busy && !pending_start_mapping && !pending_map && !pending_pose && !pending_map_pose;
+      return count == 0 && !busy && !pending_start_mapping && !pending_map && !pending_pose && !pending_map_pose;
     });
   }
 };
@@ -190,11 +199,14 @@ void SlamWorker::post(double t, const OdometrySample& odometry, const Pose2& odo
                       std::shared_ptr<const LaserScan> scan) {
   {
     std::lock_guard lk(impl_->mu);
-    if (impl_->q.size() >= impl_->opt.queue_max) {
-      impl_->q.pop_front();
-      ++impl_->est.dropped;
+    Impl& w = *impl_;
+    if (w.count == w.ring.size()) {  // full: drop the oldest
+      w.head = (w.head + 1) % w.ring.size();
+      --w.count;
+      ++w.est.dropped;
     }
-    impl_->q.push_back(Item{t, odometry, odom_from_vehicle, std::move(scan)});
+    w.ring[(w.head + w.count) % w.ring.size()] = Item{t, odometry, odom_from_vehicle, std::move(scan)};
+    ++w.count;
   }
   impl_->cv.notify_one();
 }

@@ -21,11 +21,8 @@
 // no scan has been associated for score_timeout_s. initialized: the pose was set (start pose,
 // initPosition) or a relocalisation succeeded, and the filter has not lost the map.
 // Thread-safety: every public method may be called from any thread.
-#include <condition_variable>
 #include <cstdint>
-#include <deque>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <thread>
 
