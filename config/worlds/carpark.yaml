@@ -8,7 +8,8 @@
 #   lanes (8 m wide) between the rows at y centres 9.5, 26.5, 43.5, 60.5, 77.5; aisles west x 0..11,
 #   middle x 44.8..55.2 and east x 89..100;
 #   38 reflector beacons (r = 5 cm, on poles) at the row corners facing the lanes and on the building,
-#   placed so that a 180-degree front laser in any lane sees >= 3 of them; 12 trees.
+#   placed so that a 180-degree front laser sees >= 3 of them in the lanes (not everywhere: R37 at
+#   (20, 89.7) on the building is hidden from the route by row F's cars); 12 trees.
 world:
   name: carpark
   cell_size: 2.0

@@ -58,6 +58,24 @@ std::uint64_t fnv1a(const std::string& s, std::uint64_t h = 1469598103934665603u
   return h;
 }
 
+// Each rebuilt executable maps anew under a new key; the caches of the same scenario that nobody
+// used for a day (other builds may still use theirs) are removed, so the temp directory does not
+// collect one map per build.
+void removeStaleMapCaches(const std::string& keep, const std::string& prefix) {
+  std::error_code ec;
+  const auto dir = std::filesystem::path(keep).parent_path();
+  const auto now = std::filesystem::file_time_type::clock::now();
+  for (auto it = std::filesystem::directory_iterator(dir, ec); !ec && it != std::filesystem::directory_iterator();
+       it.increment(ec)) {
+    const auto& p = it->path();
+    const std::string name = p.filename().string();
+    if (p == keep || name.rfind(prefix, 0) != 0 || p.extension() != ".bnmap") continue;
+    std::error_code e2;
+    const auto mtime = std::filesystem::last_write_time(p, e2);
+    if (!e2 && now - mtime > std::chrono::hours(24)) std::filesystem::remove(p, e2);
+  }
+}
+
 // The map of a mapping scenario, built once and cached in the temp directory.
 Result<StoredMap> mapFromScenario(const std::string& file, nlohmann::json* info) {
   auto sc = loadScenarioFile(file);
@@ -89,6 +107,8 @@ Result<StoredMap> mapFromScenario(const std::string& file, nlohmann::json* info)
   if (std::filesystem::exists(cache)) {
     auto m = loadMapFile(cache);
     if (m) {
+      std::error_code touch;  // in use: not stale (removeStaleMapCaches)
+      std::filesystem::last_write_time(cache, std::filesystem::file_time_type::clock::now(), touch);
       (*info)["built"] = false;
       return m;
     }
@@ -104,6 +124,7 @@ Result<StoredMap> mapFromScenario(const std::string& file, nlohmann::json* info)
                      (*run).value("map_saved", nlohmann::json()).dump());
   std::error_code ec;
   std::filesystem::rename(tmp, cache, ec);
+  if (!ec) removeStaleMapCaches(cache, "bisnav-map-" + sc->name + "-");
   (*info)["built"] = true;
   (*info)["mapping_localisation"] = (*run)["localisation"];
   return loadMapFile(ec ? tmp : cache);
