@@ -13,11 +13,7 @@
 namespace bisnav {
 namespace {
 
-std::shared_ptr<const VehicleModel> cycab() {
-  auto m = VehicleModel::create(cycabDefaults());
-  EXPECT_TRUE(m.ok());
-  return m.value();
-}
+std::shared_ptr<const VehicleModel> cycab() { return VehicleModel::create(cycabDefaults()).value(); }
 
 OccupancyGrid grid(double w, double h, double res, std::uint8_t fill) {
   OccupancyGrid g;
