@@ -4,3 +4,4 @@ bisnav_add_test(slam_correspondence_test SOURCES correspondence_test.cpp LIBS bi
 bisnav_add_test(slam_landmark_log_test SOURCES landmark_log_test.cpp LIBS bisnav_maps)
 bisnav_add_test(slam_odometry_history_test SOURCES odometry_history_test.cpp LIBS bisnav_maps)
 bisnav_add_test(slam_gpf_map_correction_test SOURCES gpf_map_correction_test.cpp LIBS bisnav_slam)
+bisnav_add_test(slam_gpf_directional_variance_test SOURCES gpf_directional_variance_test.cpp LIBS bisnav_slam)
