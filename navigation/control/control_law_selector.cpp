@@ -88,6 +88,17 @@ SelectorOutput ControlLawSelector::update(const VehicleModel& model, const Traje
   }
   // Time control.
   double rate = 1.0;
+  if (mode_ == ControlMode::kFlat && opt_.flat_time_control_lag > 0.0) {
+    rate = std::clamp(1.0 - std::max(dx - opt_.flat_time_control_dead, 0.0) / opt_.flat_time_control_lag, 0.0, 1.0);
+    if (rate < 1.0) {
+      TrajectorySample& r = out.reference;
+      r.dy *= rate;
+      r.ddy *= rate * rate;
+      r.dddy *= rate * rate * rate;
+      r.state.v *= rate;
+      r.phi_dot *= rate;
+    }
+  }
   if (mode_ == ControlMode::kTtb) rate = std::clamp(1.0 - std::max(dx, 0.0) / opt_.time_control_lag, 0.0, 1.0);
   if (mode_ == ControlMode::kFrozen) rate = 0.0;
   tau_ = std::min(tau_ + rate * dt, duration);

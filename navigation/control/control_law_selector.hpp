@@ -13,7 +13,15 @@
 // dist = |H* - H|, dx/dtheta as in TrajectoryTrackingBehaviour (dx > 0: the reference is ahead).
 //
 // Time control: the selector owns the nominal time tau of the trajectory.
-//   flat: tau' = 1;  ttb: tau' = clip(1 - max(dx, 0)/time_control_lag, 0, 1);  frozen: tau' = 0.
+//   flat: tau' = clip(1 - max(dx - flat_time_control_dead, 0)/flat_time_control_lag, 0, 1)
+//         (session 5, design addition; tech-notes §4 gives tau' for the avoidance slow-down without
+//         restricting it to the TTB), and the reference handed to the flat law is TIME-SCALED:
+//         dy* <- tau' dy*, ddy* <- tau'^2 ddy*, dddy* <- tau'^3 dddy*, v*, phi'* <- tau' (v*, phi'*)
+//         (the derivatives of y*(tau(t)) with tau'' neglected), so the law tracks a consistent
+//         slowed reference instead of a point running away from a car the avoidance holds back
+//         (before: dx grew to the 1 m bound -> TTB for 11-24 s, exec_static seeds 2/3);
+//   ttb:  tau' = clip(1 - max(dx, 0)/time_control_lag, 0, 1) (reference not scaled: the TTB's own terms);
+//   frozen: tau' = 0.
 // So after an avoidance slow-down the reference waits for the car instead of running away, and the
 // car catches up without a speed burst. tau never exceeds the trajectory duration.
 //
@@ -50,6 +58,10 @@ struct SelectorOptions {
   double freeze_lag_out = 2.0;       // m, dx beyond which the nominal point freezes
   double freeze_lag_in = 0.6;        // m
   double time_control_lag = 2.5;     // m, dx at which tau' reaches 0 in ttb mode
+  // Flat-mode time control: tau' = 1 up to dx = dead, 0 at dx = dead + lag (kept inside flat_dist_out
+  // so a car held back by the avoidance does not leave the domain longitudinally). lag <= 0: off (tau' = 1).
+  double flat_time_control_dead = 0.1;  // m
+  double flat_time_control_lag = 0.4;   // m
   double min_dwell_s = 0.5;          // s inside the inner bound before going back to flat
   bool start_in_flat = true;         // a fresh plan starts at the current state: flat if inside the domain
 };
@@ -66,6 +78,7 @@ struct SelectorOutput {
   TtbErrors errors;                  // errors w.r.t. the reference used this tick
   double frozen_for_s = 0.0;         // s spent in kFrozen since it was entered (0 otherwise)
   TrajectorySample reference;        // the reference at tau (before the advance), used by the laws this tick
+                                     // (flat mode: time-scaled by tau_rate, see above; state pose/phi untouched)
 };
 
 class ControlLawSelector {

@@ -50,7 +50,14 @@ FlatLawOutput FlatControlLaw::update(const VehicleState& m, const FlatReference&
     out.sigma = std::fabs(v) >= vr ? num / (v * v) : num * v * v / (vr * vr * vr * vr);
   }
   out.phi_dot = out.sigma / g.dkappa;
-  out.command.v = model_->frontSpeedFromFlat(v, m.phi, out.phi_dot);
+  if (ref.has_steering && opt_.steer_follow_gain > 0.0 && std::fabs(v) < opt_.v_regular) {
+    // Low speed: blend from the (faded) law to following the plan's steering. out.sigma already holds
+    // f x (the exact sigma), so f phi'_law = out.phi_dot.
+    const double r = std::fabs(v) < opt_.v_min ? 0.0 : std::fabs(v) / opt_.v_regular;
+    const double f = r * r * r * r;
+    out.phi_dot += (1.0 - f) * (ref.phi_dot + opt_.steer_follow_gain * (ref.phi - phi_cmd_));
+  }
+  out.command.v = model_->frontSpeedFromFlat(v + opt_.speed_lead_s * a, m.phi, out.phi_dot);
   // Advance the compensator and the steering target.
   const double phi_max = model_->params().limits.phi_max;
   phi_cmd_ = std::clamp(phi_cmd_ + out.phi_dot * dt, m.phi - opt_.max_phi_lead, m.phi + opt_.max_phi_lead);

@@ -9,10 +9,12 @@
 //   compensator: v <- v + a dt, a <- a + j dt;  phi_cmd <- phi_cmd + phi_dot_cmd dt
 //
 // v (the compensator speed of H) is signed, and T is the FORWARD body direction, so reverse needs
-// no special case. At cusps (|v| < v_min) sigma is singular: phi is frozen (sigma = 0) and only the
-// longitudinal part j = w.T is kept, so the car stops and changes direction with the reference; between
-// v_min and v_regular the steering authority fades continuously (sigma = num v^2 / v_regular^4) so that
-// the 1/v^2 gain does not saturate the steering just before and after the cusp.
+// no special case. At cusps (|v| < v_min) sigma is singular: the feedback on phi is off (sigma = 0) and
+// only the longitudinal part j = w.T is kept, so the car stops and changes direction with the reference;
+// between v_min and v_regular the steering authority fades continuously (sigma = num v^2 / v_regular^4) so
+// that the 1/v^2 gain does not saturate the steering just before and after the cusp. With reference
+// steering (FlatReference::has_steering) the faded part is replaced by following phi*, phi'* (see
+// FlatLawOptions::steer_follow_gain).
 //
 // The measured state is the localisation estimate (R pose, phi measured). The law is re-initialised
 // (reset) whenever it takes over: v from the measured front speed converted to v_H, a = 0, phi_cmd =
@@ -39,16 +41,37 @@ struct FlatLawOptions {
   double max_phi_lead = 0.15;// rad, |phi_cmd - phi_measured| bound (servo lag anti-windup)
   // Steering lead (design addition): a first-order servo with time constant tau lags a ramp by
   // tau x rate, so the command is sent as phi_cmd + steer_lead_s phi'_cmd. 0 = off; set it to the
-  // identified servo time constant. (The same lead on the speed made exec_static worse: not offered.)
+  // identified servo time constant. (Session 3 measured the same lead on the speed as worse, 8 cm
+  // lateral rms; session 5, with the flat-mode time control, measures it better: speed_lead_s.)
   double steer_lead_s = 0.0;
+  // Speed lead (session 5): command v_F from v_H + speed_lead_s a (a first-order speed servo of time
+  // constant tau lags the compensator's ramp by tau a; the car was 0.1 m/s too fast into a cusp, on the
+  // arc at the steering limit, exec_static seed 6). 0 = off; needs the identified servo constant
+  // (exec_static: 0.3 s gave heading rms 1.67° -> 1.37° mean over seeds 1-6, see docs/execution.md);
+  // not set by the runner/driver yet (driver key actuator_lag.speed_s: patch for the lead).
+  double speed_lead_s = 0.0;
   double max_v_lead = 0.0;   // m/s, |v_H - measured v_H| bound (speed anti-windup); 0 = off (the plain
                              // §2.6 law); the mission runner uses 0.3
+  // Low-speed steering (session 5, design addition to the §2.6 cusp rule): with a reference that has
+  // steering, below v_regular phi' = f phi'_law + (1 - f) (phi'* + steer_follow_gain (phi* - phi_cmd)),
+  // f = (|v|/v_regular)^4 (0 below v_min; f phi'_law is the former faded sigma). Around a cusp the
+  // plan turns the wheels while nearly stopped (exec_static seed 3: phi* +0.31 -> -0.28 rad within 2 s
+  // at |v*| < 0.1 m/s); the former law froze phi there, left the cusp with the wrong steering and
+  // built a 7-8° heading error. 1/s; 0 = the former law.
+  double steer_follow_gain = 2.0;
 };
 
-// The flat reference at one instant (derivatives of H* w.r.t. time).
+// The flat reference at one instant (derivatives of H* w.r.t. time), plus the reference steering
+// (phi*, phi'*) the planner derived from them: used at low speed (|v| < v_regular, around cusps), where
+// the inverse 1/v^2 is faded out and the steering instead follows the plan's own steering (below).
 struct FlatReference {
   Vec2 y = Vec2::Zero(), dy = Vec2::Zero(), ddy = Vec2::Zero(), dddy = Vec2::Zero();
-  static FlatReference fromSample(const TrajectorySample& s) { return {s.y, s.dy, s.ddy, s.dddy}; }
+  double phi = 0.0;           // rad, reference steering
+  double phi_dot = 0.0;       // rad/s, reference steering rate
+  bool has_steering = false;  // phi / phi_dot are set (fromSample); false: the former law (sigma fades to 0)
+  static FlatReference fromSample(const TrajectorySample& s) {
+    return {s.y, s.dy, s.ddy, s.dddy, s.state.phi, s.phi_dot, true};
+  }
 };
 
 struct FlatLawOutput {

@@ -148,7 +148,9 @@ TEST(Selector, BackToFlatNeedsTheInnerBoundForTheDwellTime) {
 TEST(Selector, TimeControlFreezesAndReleasesTheNominalPosition) {
   auto m = test::model();
   const auto tr = test::sampleTrajectory(*m, test::straight(1.0), 60.0, 0.05);
-  ControlLawSelector sel;
+  SelectorOptions o;
+  o.flat_time_control_lag = 0.0;  // the ttb/frozen path (flat-mode time control: flat_tracking_lag_test)
+  ControlLawSelector sel(o);
   sel.start();
   VehicleState still = test::stateAtFlat(*m, Vec2(0, 0), 0, 0, 0);
   SelectorOutput out;
