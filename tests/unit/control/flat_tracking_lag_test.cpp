@@ -112,8 +112,8 @@ CuspRun runCusp(double follow_gain) {
 
 TEST(FlatTrackingLag, CuspIntoACurveFollowsThePlannedSteering) {
   const CuspRun fixed = runCusp(2.0), former = runCusp(0.0);
-  // Measured (Release): fixed: steering gap 0.10 rad, heading 2.7°, lateral 0.024 m. Former: the wheels
-  // stay at the arrival steering (+0.32 rad) while the plan swings to -0.14 rad (gap > 0.3 rad), then
+  // Measured (Release): fixed: steering gap 0.11 rad, heading 2.7°, lateral 0.024 m. Former: the wheels
+  // stay at the arrival steering (+0.32 rad) while the plan swings to -0.14 rad (gap 0.37 rad), then
   // the 1/v^2 feedback slams them to -0.30 rad (past phi* = -0.22), heading 3.4°. Honest note: the
   // former's LATERAL error is smaller here (0.013 m): following phi*(t) while the car is a few cm
   // off the reference in a high-sharpness zone costs some lateral error; on exec_static seeds 1-6 the
