@@ -28,8 +28,13 @@ std::size_t countValid(const LaserScan& s) {
 
 // Covariance of a fitted centre: range noise through the fit (rows = unit vectors from the centre to
 // the points), plus the angular quantisation of the beams as tangential information, floored.
+// Quantisation: the centre's tangential offset from the nearest beam is uniform in +-h with h = half
+// the beam spacing at that range, but a beam can only return from the cylinder if it passes within
+// `radius` of the centre, so h <= radius (a far single-beam reflector is off by at most its radius,
+// not by half the beam spacing: measured on carpark_slam_mapping, tangential rms 2.8-2.9 cm from 15
+// to 55 m for 5 cm reflectors, docs/map-building.md session 5); sigma = h / sqrt(3).
 Eigen::Matrix2d centreCovariance(const std::vector<Vec2>& pts, const Vec2& c, const LaserScan& s,
-                                 const ExtractorOptions& opt) {
+                                 const ExtractorOptions& opt, double radius) {
   Eigen::Matrix2d info = Eigen::Matrix2d::Zero();
   const double sr2 = opt.range_sigma * opt.range_sigma;
   for (const auto& p : pts) {
@@ -40,7 +45,10 @@ Eigen::Matrix2d centreCovariance(const std::vector<Vec2>& pts, const Vec2& c, co
   }
   const double range = c.norm();
   const Vec2 tangent = range > 1e-9 ? Vec2(-c.y() / range, c.x() / range) : Vec2(0, 1);
-  const double st = std::max(range * std::abs(s.angle_increment) * 0.5, opt.min_sigma);
+  const double half_width = range * std::abs(s.angle_increment) * 0.5;
+  const double st = opt.bound_quantisation_by_radius
+                        ? std::max(std::min(half_width, radius) / std::sqrt(3.0), opt.min_sigma)
+                        : std::max(half_width, opt.min_sigma);
   info += tangent * tangent.transpose() / (st * st);
   Eigen::Matrix2d cov = info.inverse();
   const double floor2 = opt.min_sigma * opt.min_sigma;
@@ -210,7 +218,13 @@ Result<ExtractionResult> extractReflectors(const LaserScan& scan, const Extracto
       ++out.stats.rejected_fit;
       continue;
     }
-    out.landmarks.push_back(toVehicle(scan, c, centreCovariance(cl.pts, c, scan, opt), r,
+    if (cl.pts.size() == 1 && opt.single_beam_mean_depth) {
+      // One beam: it hit the cylinder at an unknown tangential offset u, uniform in +-r, i.e. at
+      // depth sqrt(r^2 - u^2) in front of the centre, not r: the mean depth is r pi / 4.
+      const Vec2 dir = cl.pts.front().normalized();
+      c = cl.pts.front() + r * (std::acos(-1.0) / 4.0) * dir;
+    }
+    out.landmarks.push_back(toVehicle(scan, c, centreCovariance(cl.pts, c, scan, opt, r), r,
                                       static_cast<int>(cl.pts.size()), rms, LandmarkKind::kReflector));
   }
   return out;
@@ -266,7 +280,7 @@ Result<ExtractionResult> extractPoles(const LaserScan& scan, const ExtractorOpti
       ++out.stats.rejected_fit;
       continue;
     }
-    out.landmarks.push_back(toVehicle(scan, c, centreCovariance(cl.pts, c, scan, opt), radius,
+    out.landmarks.push_back(toVehicle(scan, c, centreCovariance(cl.pts, c, scan, opt, radius), radius,
                                       static_cast<int>(cl.pts.size()), rms, LandmarkKind::kPole));
   }
   return out;

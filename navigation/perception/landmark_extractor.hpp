@@ -44,6 +44,13 @@ struct ExtractorOptions {
   double range_sigma = 0.01;         // m, 1-sigma range noise of the laser
   double max_fit_rms = 0.03;         // m, reject clusters fitting worse
   double min_sigma = 0.005;          // m, floor of the centre's 1-sigma per axis
+  // Tangential quantisation sigma = min(half the beam spacing at the range, radius) / sqrt(3) (a beam
+  // returns only within the radius of the centre); false = the former half beam spacing, unbounded.
+  bool bound_quantisation_by_radius = true;
+  // A single-beam reflector's centre is placed at the mean depth r pi/4 behind the hit (the beam
+  // crosses the cylinder at a uniform offset in +-r), not at r (which biased far reflectors 1 cm
+  // outwards); false = at r.
+  bool single_beam_mean_depth = true;
   // Pole (shape-only) detector.
   int pole_min_beams = 4;
   double pole_min_radius = 0.04;     // m
