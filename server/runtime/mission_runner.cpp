@@ -88,6 +88,7 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
                   return x;
                 }(),
                 blind_.rearX(), blind_.halfWidth()),
+      seen_free_(options.seen_free),
       monitor_(options.replan),
       limiter_(options.limits),
       grid_(avoidance_.makeDisplayGrid()) {
@@ -188,6 +189,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     }
     blind_.observe(tracker_, now);
     blind_.forgetSeenFree(*scan, pose, scan->vehicle_from_laser, now);
+    seen_free_.observe(*scan, pose, scan->vehicle_from_laser);
     vehicle_from_laser_ = scan->vehicle_from_laser;
   }
   // The avoidance input is chosen after the selector (step 6): relieved sectors only while the car is on
@@ -261,6 +263,12 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       const double rs = blind_.rearStaticClearance(pose, *static_map_);
       avoided.v = blind_.limitReverse(avoided.v, rs, blind_.options().static_stop_distance);
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, rs);
+    }
+    // Reversing only into space seen free within the last seen_free.max_age_s (nobody never tracked there).
+    if (avoided.v < 0.0) {
+      const double depth = seen_free_.rearSeenFreeDepth(pose, blind_.rearX(), blind_.halfWidth(), now);
+      avoided.v = blind_.limitReverse(avoided.v, depth, 0.0);
+      tel_.rear_clear_m = std::min(tel_.rear_clear_m, depth);
     }
     // Pedestrians (seen now or remembered): the car must be able to stop before they can reach it.
     const GovernorResult g = governor_.limit(avoided.v, blind_, pose, now);

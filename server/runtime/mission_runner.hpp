@@ -36,6 +36,7 @@
 #include "navigation/avoidance/bayesian_avoidance.hpp"
 #include "navigation/avoidance/blind_zone_guard.hpp"
 #include "navigation/avoidance/pedestrian_governor.hpp"
+#include "navigation/avoidance/seen_free_memory.hpp"
 #include "navigation/avoidance/static_relief.hpp"
 #include "navigation/control/command_limiter.hpp"
 #include "navigation/control/control_law_selector.hpp"
@@ -94,6 +95,7 @@ struct MissionRunnerOptions {
   AvoidanceOptions avoidance;
   TrackerOptions tracker;
   BlindZoneOptions blind_zone;         // reverse speed cap from remembered tracks (blind_zone_guard.hpp)
+  SeenFreeOptions seen_free;           // reverse only into space the laser saw free recently (seen_free_memory.hpp)
   PedestrianGovernorOptions governor;  // |V| so the car can stop before any tracked pedestrian reaches it (pedestrian_governor.hpp)
   SelectorOptions selector;
   FlatLawOptions flat_law = [] {
@@ -140,7 +142,7 @@ struct TickTelemetry {
   int scan_returns = 0, mapped_returns = 0;           // of the last scan (static relief)
   int moving_tracks = 0;
   double min_ttc_s = 1e9;
-  double rear_clear_m = 1e9;              // blind-zone guard: free distance behind the rear bumper
+  double rear_clear_m = 1e9;              // blind-zone guard: free distance behind the rear bumper (also the seen-free depth when reversing)
   int remembered_tracks = 0;
   double governor_cap = 1e9;              // m/s, |V| the pedestrian governor allowed (1e9 = not limiting)
   bool has_distribution = false;
@@ -201,6 +203,7 @@ class MissionRunner {
   MovingObstacleTracker tracker_;
   BlindZoneGuard blind_;
   PedestrianGovernor governor_;
+  SeenFreeMemory seen_free_;
   ReplanMonitor monitor_;
   CommandLimiter limiter_;
   DistributionGrid grid_;
