@@ -46,18 +46,18 @@ struct FlatLawOptions {
   double steer_lead_s = 0.0;
   // Speed lead (session 5): command v_F from v_H + speed_lead_s a (a first-order speed servo of time
   // constant tau lags the compensator's ramp by tau a; the car was 0.1 m/s too fast into a cusp, on the
-  // arc at the steering limit, exec_static seed 6). 0 = off; needs the identified servo constant
-  // (exec_static: 0.3 s gave heading rms 1.67° -> 1.37° mean over seeds 1-6, see docs/execution.md);
-  // not set by the runner/driver yet (driver key actuator_lag.speed_s: patch for the lead).
+  // arc at the steering limit, exec_static seed 6). 0 = off; needs the identified servo constant.
+  // exec_static with 0.3 s, 20 seeds: heading rms 2.07° -> 1.85° but seed 14 worse (lateral rms 10 cm)
+  // and 2/20 runs over the jerk check (docs/execution.md, session 5): not set by the runner/driver.
   double speed_lead_s = 0.0;
   double max_v_lead = 0.0;   // m/s, |v_H - measured v_H| bound (speed anti-windup); 0 = off (the plain
                              // §2.6 law); the mission runner uses 0.3
   // Low-speed steering (session 5, design addition to the §2.6 cusp rule): with a reference that has
   // steering, below v_regular phi' = f phi'_law + (1 - f) (phi'* + steer_follow_gain (phi* - phi_cmd)),
   // f = (|v|/v_regular)^4 (0 below v_min; f phi'_law is the former faded sigma). Around a cusp the
-  // plan turns the wheels while nearly stopped (exec_static seed 3: phi* +0.31 -> -0.28 rad within 2 s
-  // at |v*| < 0.1 m/s); the former law froze phi there, left the cusp with the wrong steering and
-  // built a 7-8° heading error. 1/s; 0 = the former law.
+  // plan turns the wheels while crawling (exec_static seed 3: phi* +0.27 -> -0.28 rad within 2 s at
+  // |v*| <= 0.22 m/s); the former law kept the arrival steering there, left the cusp with the wrong
+  // curvature and built a 7-8° heading error. 1/s; 0 = the former law.
   double steer_follow_gain = 2.0;
 };
 
