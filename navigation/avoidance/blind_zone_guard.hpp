@@ -67,6 +67,8 @@ class BlindZoneGuard {
   double limitReverse(double v, double clearance) const { return limitReverse(v, clearance, opt_.stop_distance); }
   double limitReverse(double v, double clearance, double stop_distance) const;
   int remembered() const { return count_; }
+  // Remembered sightings whose last position is within radius (m) of the car's R point.
+  int rememberedWithin(const Pose2& map_from_vehicle, double radius) const;
   double rearX() const { return rear_x_; }
   double halfWidth() const { return half_width_; }
   const BlindZoneOptions& options() const { return opt_; }

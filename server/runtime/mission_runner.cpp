@@ -264,8 +264,9 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       avoided.v = blind_.limitReverse(avoided.v, rs, blind_.options().static_stop_distance);
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, rs);
     }
-    // Reversing only into space seen free within the last seen_free.max_age_s (nobody never tracked there).
-    if (avoided.v < 0.0) {
+    // Reversing among people only into space seen free within the last seen_free.max_age_s (nobody never
+    // tracked there). Where nobody was seen lately, reversing is not gated (the static rear check holds).
+    if (avoided.v < 0.0 && blind_.rememberedWithin(pose, seen_free_.options().people_radius) > 0) {
       const double depth = seen_free_.rearSeenFreeDepth(pose, blind_.rearX(), blind_.halfWidth(), now);
       avoided.v = blind_.limitReverse(avoided.v, depth, 0.0);
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, depth);
