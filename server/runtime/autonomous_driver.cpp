@@ -37,6 +37,7 @@ struct AutoConfig {
   bool slam = true;
   SlamFilterType filter = SlamFilterType::kGpf;
   bool prediction = true, avoidance = true, static_relief = true;
+  StaticReliefOptions relief;  // static_relief_options (navigation/avoidance/static_relief.hpp)
   double budget_s = 5.0, safety_margin = 0.15, replan_latency_s = 0.5;
   int attempts = 3;
   double steer_lag_s = 0.0;  // identified steering-servo time constant (flat law lead)
@@ -332,6 +333,7 @@ class AutonomousDriver final : public ScenarioDriver {
     opt.selector.flat_heading_in = 0.5 * cfg_.flat_head;
     opt.odometry_max_age_s = 4.0 * dt_;
     opt.flat_law.steer_lead_s = cfg_.steer_lag_s;
+    opt.static_relief = cfg_.relief;
     const Pose2 map_from_odom = start * in.odometry_pose.odom_from_vehicle.inverse();
     std::unique_ptr<Localiser> loc;
     if (cfg_.slam) {
@@ -447,7 +449,8 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
   auto parsed = toResult([&]() -> bool {
     const YamlView& b = ctx.config;
     b.rejectUnknown({"type", "map", "map_from", "mapping", "goal", "goal_tolerance", "speed", "localiser", "filter",
-                     "prediction", "avoidance", "static_relief", "planner", "selector", "actuator_lag"});
+                     "prediction", "avoidance", "static_relief", "static_relief_options", "planner", "selector",
+                     "actuator_lag"});
     const int sources = (b.has("map") ? 1 : 0) + (b.has("map_from") ? 1 : 0) + (b.has("mapping") ? 1 : 0);
     if (sources != 1) b.fail("map", "give exactly one map source: map (saved file), map_from (mapping scenario) or mapping (phase)");
     if (b.has("map")) cfg.map_file = resolvePath(ctx.scenario_dir, b.string("map"));
@@ -467,6 +470,13 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
     cfg.prediction = b.boolean("prediction", true);
     cfg.avoidance = b.boolean("avoidance", true);
     cfg.static_relief = b.boolean("static_relief", true);
+    if (auto r = b.optional("static_relief_options")) {
+      r->rejectUnknown({"relief_m", "guard_m", "ramp_m", "match_radius_m"});
+      cfg.relief.relief_m = r->number("relief_m", cfg.relief.relief_m, 0.0, 50.0);
+      cfg.relief.guard_m = r->number("guard_m", cfg.relief.guard_m, 0.0, 10.0);
+      cfg.relief.ramp_m = r->number("ramp_m", cfg.relief.ramp_m, 0.01, 10.0);
+      cfg.relief.match_radius_m = r->number("match_radius_m", cfg.relief.match_radius_m, 0.01, 2.0);
+    }
     if (auto p = b.optional("planner")) {
       p->rejectUnknown({"budget_s", "safety_margin", "attempts", "replan_latency_s", "kappa_margin", "max_reverse_m",
                         "people_margin_m"});
