@@ -23,7 +23,12 @@ namespace bisnav {
 
 struct StaticReliefOptions {
   double match_radius_m = 0.25;  // m, end point this close to a mapped obstacle = "mapped"
-  double relief_m = 1.5;         // m, added to the range of a mapped return beyond guard_m + ramp_m
+  // m, added to the range of a mapped return beyond guard_m + ramp_m: enough to lift it to 10 m, the
+  // "free" reading of the §3 vectors (the sub-models saturate above ~4.5 m: frontal sigma_V sigmoid at
+  // 2.95 m, width 0.3 m). With 1.5 m (session 3) parked cars 1.0-1.3 m off the planned path still read
+  // 1.7-2.2 m and slowed/steered a car in flat mode (exec_static: 16-46 % of flat time, lateral max
+  // 0.19 m, heading rms 2.1 deg over 20 seeds).
+  double relief_m = 8.5;
   double guard_m = 0.8;          // m, mapped returns this close count raw
   double ramp_m = 0.7;           // m, the relief grows linearly from guard_m to guard_m + ramp_m
 };

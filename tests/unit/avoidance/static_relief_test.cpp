@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 
@@ -50,10 +52,16 @@ TEST(StaticRelief, MappedReturnsAreRelievedUnmappedAreNot) {
   const StaticReliefStats st = computeRelievedSectorDistances(sc, so, Pose2{}, f, ro, rel);
   EXPECT_EQ(st.returns, 20);  // 19 wall beams + 1 object
   EXPECT_EQ(st.mapped, 19);
-  // Sectors 4 and 5 (0-based 3, 4: [-22.5°, 0°), [0°, 22.5°)) see the wall: relieved by 1.5 m.
+  // Sectors 4 and 5 (0-based 3, 4: [-22.5°, 0°), [0°, 22.5°)) see the wall: relieved by relief_m, past
+  // the "free" 10 m of the §3 vectors.
   EXPECT_NEAR(raw.d[3], 5.0, 1e-3);
+  EXPECT_NEAR(rel.d[3], std::min(raw.d[3] + ro.relief_m, so.max_distance), 1e-6);
+  EXPECT_NEAR(rel.d[4], std::min(raw.d[4] + ro.relief_m, so.max_distance), 1e-6);
+  EXPECT_GE(ro.guard_m + ro.ramp_m + ro.relief_m, so.max_distance);  // a mapped return past the ramp reads free
+  StaticReliefOptions small = ro;
+  small.relief_m = 1.5;
+  (void)computeRelievedSectorDistances(sc, so, Pose2{}, f, small, rel);
   EXPECT_NEAR(rel.d[3], raw.d[3] + 1.5, 1e-6);
-  EXPECT_NEAR(rel.d[4], raw.d[4] + 1.5, 1e-6);
   // Sector 6 ([22.5°, 45°)) holds the unmapped object: unchanged.
   EXPECT_NEAR(raw.d[5], 2.0, 1e-6);
   EXPECT_NEAR(rel.d[5], 2.0, 1e-6);
