@@ -4,9 +4,11 @@
 //
 // State: landmark coordinates X (map frame) that are kept consistent with a set of pose-invariant
 // quantities, each filtered by its own scalar Kalman filter with no robot-state coupling:
-//   * d_ab   distance between two co-observed landmarks, measurement variance s_a^2 + s_b^2;
-//   * a_abc  oriented angle at a from b to c (b < c), variance ~ (s_a^2+s_b^2)/d_ab^2 + (s_a^2+s_c^2)/d_ac^2,
-//            innovations wrapped.
+//   * d_ab   distance between two co-observed landmarks;
+//   * a_abc  oriented angle at a from b to c (b < c), innovations wrapped;
+//   measurement variance [DESIGN] g_a^T C_a g_a + g_b^T C_b g_b (+ g_c^T C_c g_c): the scan's
+//   observation covariances through the quantity's gradient (options.directional_variance; the
+//   isotropic s_a^2 + s_b^2 of the reconstruction mis-weights a far reflector's tangential error).
 // Pairs and triplets are restricted to each landmark's nearest co-observed neighbours in the scan
 // (options.neighbours_pairs / neighbours_triplets) to bound the O(n^3) growth (§5 step 3).
 // After the scalar updates, X is projected onto the consistent manifold by Levenberg-Marquardt over
