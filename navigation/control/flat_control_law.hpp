@@ -49,6 +49,10 @@ struct FlatLawOptions {
   // arc at the steering limit, exec_static seed 6). 0 = off; needs the identified servo constant.
   // exec_static with 0.3 s, 20 seeds: heading rms 2.07° -> 1.85° but seed 14 worse (lateral rms 10 cm)
   // and 2/20 runs over the jerk check (docs/execution.md, session 5): not set by the runner/driver.
+  // Session 5b: with the static relief of 8 m (the avoidance no longer pushes on mapped cars) the lead is
+  // the remedy of the cusp heading error: without it the car stops tau v0 (0.20 m) past a cusp reached
+  // on an arc and waits there 8-9° off (40-58 % of heading^2, seeds 5/6/19); 0.3 s: 20/20 seeds meet
+  // every static target (heading rms mean 1.74° -> 0.82°). Driver key: /tmp/for-lead-tracking.patch.
   double speed_lead_s = 0.0;
   double max_v_lead = 0.0;   // m/s, |v_H - measured v_H| bound (speed anti-windup); 0 = off (the plain
                              // §2.6 law); the mission runner uses 0.3

@@ -182,6 +182,88 @@ TEST(FlatTrackingLag, HeldBackCarStaysInFlatModeAndOnThePath) {
   EXPECT_GT(former.max_dx, 0.95);
 }
 
+// Session 5b: a stop on a tight arc with the 0.3 s speed servo (exec_static with the static relief of
+// 8 m, seeds 5/6/19 at the cusp of t = 70-72 s / 95-99 s: the reference brakes from 0.75 m/s to 0 in
+// ~2 s on an arc of kappa 0.34-0.6 1/m; the car, a first-order servo behind the command, ends tau v0 =
+// 0.3 x 0.75 = 0.22 m past the cusp (measured 0.20 m) and waits there for the reverse with a 8-9°
+// heading error, time-indexed: 40-58 % of the run's heading^2). The speed lead (command v_F from
+// v_H + speed_lead_s a: the inverse of the identified first-order servo) removes the overshoot.
+// Arc of radius r at arc length s(t): v0 until t1, smoothstep brake to 0 over brake_s, then standing.
+test::FlatLaw stopOnAnArc(double r, double v0, double t1, double brake_s) {
+  auto sd = [=](double t, int k) {  // k-th time derivative of the arc length
+    const double u = std::clamp((t - t1) / brake_s, 0.0, 1.0);
+    if (k == 0) return t < t1 ? v0 * t : v0 * t1 + v0 * brake_s * (u - u * u * u + 0.5 * u * u * u * u);
+    if (t < t1 || t > t1 + brake_s) return k == 1 && t < t1 ? v0 : 0.0;
+    if (k == 1) return v0 * (1.0 - 3.0 * u * u + 2.0 * u * u * u);
+    if (k == 2) return -v0 / brake_s * (6.0 * u - 6.0 * u * u);
+    return -v0 / (brake_s * brake_s) * (6.0 - 12.0 * u);
+  };
+  auto T = [=](double t) { const double a = sd(t, 0) / r; return Vec2(std::cos(a), std::sin(a)); };
+  auto N = [=](double t) { const Vec2 u = T(t); return Vec2(-u.y(), u.x()); };
+  test::FlatLaw law;
+  law.y = [=](double t) { const double a = sd(t, 0) / r; return Vec2(r * std::sin(a), r * (1 - std::cos(a))); };
+  law.dy = [=](double t) { return Vec2(sd(t, 1) * T(t)); };
+  law.ddy = [=](double t) { const double v = sd(t, 1); return Vec2(sd(t, 2) * T(t) + v * v / r * N(t)); };
+  law.dddy = [=](double t) {
+    const double v = sd(t, 1), a = sd(t, 2);
+    return Vec2((sd(t, 3) - v * v * v / (r * r)) * T(t) + 3.0 * v * a / r * N(t));
+  };
+  law.direction = 1;
+  return law;
+}
+
+struct StopRun {
+  double overshoot = 0.0;        // m, max arc length of H past the stop point (t >= t1)
+  double max_heading_err = 0.0;  // rad, |theta - theta*(t)| while standing (time-indexed, as the metric)
+  double heading_rms = 0.0;      // rad, time-indexed over the whole run
+};
+
+StopRun runStopOnAnArc(double speed_lead_s) {
+  auto m = test::model(-1.0, 0.35);
+  const double r = 2.0, v0 = 0.75, t1 = 3.0, brake = 2.0, dur = 9.0;
+  const auto tr = test::sampleTrajectory(*m, stopOnAnArc(r, v0, t1, brake), dur, 0.05);
+  const double s_stop = v0 * t1 + 0.5 * v0 * brake;
+  FlatLawOptions o;
+  o.steer_lead_s = 0.1;
+  o.max_v_lead = 0.3;
+  o.speed_lead_s = speed_lead_s;
+  FlatControlLaw law(m, o);
+  LaggedCar car;  // speed servo 0.3 s, as the scenarios
+  car.s = tr.samples.front().state;
+  law.reset(car.s);
+  StopRun run;
+  double ss = 0.0;
+  int n_ss = 0;
+  const double dt = 0.05;
+  for (int n = 0; n * dt < dur; ++n) {
+    const double t = n * dt;
+    const auto out = law.update(car.s, FlatReference::fromSample(sampleAt(tr, t)), dt);
+    car.step(*m, out.command, dt);
+    const Vec2 h = m->flatPoint(car.s);
+    const double s_car = r * std::atan2(h.x(), r - h.y());
+    if (t >= t1) run.overshoot = std::max(run.overshoot, s_car - s_stop);
+    const double he = angleDiff(car.s.theta, sampleAt(tr, t + dt).state.theta);
+    if (t + dt >= t1 + brake + 0.5) run.max_heading_err = std::max(run.max_heading_err, std::fabs(he));
+    ss += he * he;
+    ++n_ss;
+  }
+  run.heading_rms = std::sqrt(ss / n_ss);
+  return run;
+}
+
+TEST(FlatTrackingLag, StopOnATightArcWithTheSpeedServoLag) {
+  const StopRun lead = runStopOnAnArc(0.3), former = runStopOnAnArc(0.0);
+  // Measured (Release): with the lead 0.3 s overshoot 0.002 m, heading while standing 0.46°, rms 0.29°;
+  // former (no speed lead, the exec default): overshoot 0.200 m (the sim logs: 0.20 m), standing
+  // heading 7.1°, rms 4.0°.
+  EXPECT_LT(lead.overshoot, 0.05) << "lead " << lead.overshoot << " former " << former.overshoot;
+  EXPECT_GT(former.overshoot, 0.12) << "former behaviour no longer worse?";
+  EXPECT_LT(lead.max_heading_err, 0.03) << "deg " << lead.max_heading_err * 57.2958 << " former deg "
+                                        << former.max_heading_err * 57.2958;
+  EXPECT_GT(former.max_heading_err, 2.0 * lead.max_heading_err);
+  EXPECT_LT(lead.heading_rms, former.heading_rms);
+}
+
 // The time-scaled reference of the flat mode: derivatives of y*(tau(t)) with tau' = rate.
 TEST(FlatTrackingLag, FlatModeReferenceIsTimeScaled) {
   auto m = test::model();
