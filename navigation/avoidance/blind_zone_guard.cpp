@@ -71,6 +71,17 @@ void BlindZoneGuard::forgetSeenFree(const LaserScan& scan, const Pose2& map_from
   count_ = w;
 }
 
+int BlindZoneGuard::rememberedOutOfViewWithin(const Pose2& map_from_vehicle, double radius, double now,
+                                              double min_age_s) const {
+  const Vec2 car(map_from_vehicle.x, map_from_vehicle.y);
+  int n = 0;
+  for (int i = 0; i < count_; ++i) {
+    const Entry& e = entries_[static_cast<std::size_t>(i)];
+    if (now - e.seen > min_age_s && (e.position - car).norm() <= radius) ++n;
+  }
+  return n;
+}
+
 int BlindZoneGuard::rememberedWithin(const Pose2& map_from_vehicle, double radius) const {
   const Vec2 car(map_from_vehicle.x, map_from_vehicle.y);
   int n = 0;

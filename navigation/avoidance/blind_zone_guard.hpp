@@ -69,6 +69,9 @@ class BlindZoneGuard {
   int remembered() const { return count_; }
   // Remembered sightings whose last position is within radius (m) of the car's R point.
   int rememberedWithin(const Pose2& map_from_vehicle, double radius) const;
+  // Of those, the ones not seen for more than min_age_s (s) at `now`: out of the laser's view (beside or
+  // behind the car, occluded); a pedestrian tracked in the field now is known not to be behind the car.
+  int rememberedOutOfViewWithin(const Pose2& map_from_vehicle, double radius, double now, double min_age_s) const;
   double rearX() const { return rear_x_; }
   double halfWidth() const { return half_width_; }
   const BlindZoneOptions& options() const { return opt_; }

@@ -28,6 +28,7 @@ struct SeenFreeOptions {
   double max_age_s = 2.0;       // s, a cell counts as free when seen free at most this long ago
   double lateral_margin = 0.2;  // m, beyond the car's half width
   double max_depth = 4.0;       // m, how far back the query looks
+  double out_of_view_s = 0.5;   // s, a remembered pedestrian not seen for longer is "out of view" (3-4 scans)
   double people_radius = 10.0;  // m, the runner applies the cap only while the blind-zone guard remembers a
                                 // pedestrian this near (seen within its memory_s): where nobody was seen,
                                 // reversing is not gated (a parking manoeuvre at the goal needs it)

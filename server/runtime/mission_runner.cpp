@@ -265,8 +265,12 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, rs);
     }
     // Reversing among people only into space seen free within the last seen_free.max_age_s (nobody never
-    // tracked there). Where nobody was seen lately, reversing is not gated (the static rear check holds).
-    if (avoided.v < 0.0 && blind_.rememberedWithin(pose, seen_free_.options().people_radius) > 0) {
+    // tracked there), while someone remembered near the car is out of the laser's view now (may be behind
+    // it). Where nobody was seen lately, or everyone near is tracked in front now, reversing is not gated
+    // (the remembered-track and static rear checks above hold): people standing in front of a car whose
+    // replan backs away from them must not trap it (the e2e "arrive" step stood 45 s).
+    if (avoided.v < 0.0 && blind_.rememberedOutOfViewWithin(pose, seen_free_.options().people_radius, now,
+                                                            seen_free_.options().out_of_view_s) > 0) {
       const double depth = seen_free_.rearSeenFreeDepth(pose, blind_.rearX(), blind_.halfWidth(), now);
       avoided.v = blind_.limitReverse(avoided.v, depth, 0.0);
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, depth);
