@@ -21,7 +21,7 @@ bisnavd:
     period_s: 0.05
     teleop_deadman_s: 0.2
     realtime_priority: 10            # SCHED_FIFO priority of the control thread (0 = off; falls back with a log line)
-    # actuator_lag: {steer_s: 0.1}   # steering-servo time constant the flat law leads (default: the simulator's steer_tau; 0 with can)
+    # actuator_lag: {steer_s: 0.1, speed_s: 0.3}   # servo time constants the flat law leads (default: the simulator's steer_tau / speed_tau; 0 with can)
     static_relief: true              # avoidance: returns the stored map explains count farther while on the plan (docs/execution.md)
   backend:
     vehicle: sim                     # sim | can   (can: drivers/can CanVehicle, docs/can.md)

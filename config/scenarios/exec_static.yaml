@@ -22,5 +22,5 @@ scenario:
     localiser: slam
     filter: gpf
     prediction: true
-    actuator_lag: {steer_s: 0.1}   # identified steering-servo time constant (flat law lead)
+    actuator_lag: {steer_s: 0.1, speed_s: 0.3}   # identified servo time constants (flat law steering / speed leads)
     planner: {budget_s: 5, safety_margin: 0.15, attempts: 3, replan_latency_s: 0.5}

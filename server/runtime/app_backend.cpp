@@ -197,6 +197,11 @@ double AppImpl::steerLagS() const {
   return cfg_.vehicle == "sim" ? scenario_.sim.actuators.steer_tau : 0.0;
 }
 
+double AppImpl::speedLagS() const {
+  if (cfg_.speed_lag_s >= 0.0) return cfg_.speed_lag_s;
+  return cfg_.vehicle == "sim" ? scenario_.sim.actuators.speed_tau : 0.0;
+}
+
 MissionRunnerOptions AppImpl::runnerOptions(const Pose2& goal) const {
   MissionRunnerOptions opt;
   opt.goal = goal;
@@ -204,6 +209,7 @@ MissionRunnerOptions AppImpl::runnerOptions(const Pose2& goal) const {
   opt.odometry_max_age_s = 4.0 * cfg_.control_period_s;
   opt.replan = cfg_.replan;
   opt.flat_law.steer_lead_s = steerLagS();
+  opt.flat_law.speed_lead_s = speedLagS();
   return opt;
 }
 

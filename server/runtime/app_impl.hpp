@@ -185,6 +185,7 @@ class AppImpl final : public App, public http::ApiBackend {
   PlannerOptions plannerOptions() const;
   MissionRunnerOptions runnerOptions(const Pose2& goal) const;
   double steerLagS() const;  // control.actuator_lag.steer_s, or the simulated servo's steer_tau
+  double speedLagS() const;  // control.actuator_lag.speed_s, or the simulated servo's speed_tau
   std::shared_ptr<http::PathSummary> summarise(const PlanResult& r, const Trajectory& traj, std::uint64_t seed);
   // Replanning: postReplan is the MissionRunner's PlannerCallback (control thread, never blocks);
   // runReplan runs on the planner worker; broadcastReplan sends the WS "replan" event.

@@ -41,6 +41,7 @@ struct AutoConfig {
   double budget_s = 5.0, safety_margin = 0.15, replan_latency_s = 0.5;
   int attempts = 3;
   double steer_lag_s = 0.0;  // identified steering-servo time constant (flat law lead)
+  double speed_lag_s = 0.0;  // identified speed-servo time constant (flat law speed lead, FlatLawOptions::speed_lead_s)
   double kappa_margin = 0.98;  // the planner default; lower = steering authority left for the feedback
   double max_reverse_m = 10.0;  // a replan reversing farther is tried again forward-only (front laser only)
   double people_margin_m = 1.0;  // replans keep unexplained (live) obstacles this far (replan_planner.hpp)
@@ -333,6 +334,7 @@ class AutonomousDriver final : public ScenarioDriver {
     opt.selector.flat_heading_in = 0.5 * cfg_.flat_head;
     opt.odometry_max_age_s = 4.0 * dt_;
     opt.flat_law.steer_lead_s = cfg_.steer_lag_s;
+    opt.flat_law.speed_lead_s = cfg_.speed_lag_s;
     opt.static_relief = cfg_.relief;
     const Pose2 map_from_odom = start * in.odometry_pose.odom_from_vehicle.inverse();
     std::unique_ptr<Localiser> loc;
@@ -489,8 +491,9 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
       cfg.replan_latency_s = p->number("replan_latency_s", 0.5, 0.0, 30.0);
     }
     if (auto l = b.optional("actuator_lag")) {
-      l->rejectUnknown({"steer_s"});
+      l->rejectUnknown({"steer_s", "speed_s"});
       cfg.steer_lag_s = l->number("steer_s", 0.0, 0.0, 2.0);
+      cfg.speed_lag_s = l->number("speed_s", 0.0, 0.0, 2.0);
     }
     if (auto s = b.optional("selector")) {
       s->rejectUnknown({"flat_position_m", "flat_heading_deg"});

@@ -56,8 +56,9 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.teleop_deadman_s = k->number("teleop_deadman_s", c.teleop_deadman_s, 0.05, 2.0);
       c.control_rt_priority = k->integer("realtime_priority", c.control_rt_priority, 0, 99);
       if (auto l = k->optional("actuator_lag")) {
-        l->rejectUnknown({"steer_s"});
-        c.steer_lag_s = l->number("steer_s", 0.0, 0.0, 2.0);
+        l->rejectUnknown({"steer_s", "speed_s"});
+        if (l->has("steer_s")) c.steer_lag_s = l->number("steer_s", 0.0, 0.0, 2.0);
+        if (l->has("speed_s")) c.speed_lag_s = l->number("speed_s", 0.0, 0.0, 2.0);
       }
       c.static_relief = k->boolean("static_relief", c.static_relief);
     }

@@ -42,10 +42,12 @@ struct ServerConfig {
   int login_window_s = 60;
   double control_period_s = 0.05;
   double teleop_deadman_s = 0.2;
-  // Execution (MissionRunner options): the steering servo's time constant the flat law leads
-  // (control.actuator_lag.steer_s; < 0 = not given: the simulated servo's steer_tau with vehicle: sim,
-  // 0 with vehicle: can), and the static-map relief of the avoidance (control.static_relief).
+  // Execution (MissionRunner options): the steering and speed servos' time constants the flat law
+  // leads (control.actuator_lag.steer_s / speed_s; < 0 = not given: the simulated servo's steer_tau /
+  // speed_tau with vehicle: sim, 0 with vehicle: can), and the static-map relief of the avoidance
+  // (control.static_relief).
   double steer_lag_s = -1.0;
+  double speed_lag_s = -1.0;
   bool static_relief = true;
   int control_rt_priority = 10;  // SCHED_FIFO priority of the control thread; 0 = normal scheduling
   int io_nice = 5;               // nice of the networking (io) and auth threads when the control thread is not SCHED_FIFO

@@ -77,14 +77,16 @@ TEST(ServerConfig, ExecutionOptions) {
   auto d = load("bisnavd:\n  backend:\n" + kScenario);
   ASSERT_TRUE(d.ok()) << d.error().toString();
   EXPECT_LT(d->steer_lag_s, 0.0);  // not given: the app takes the simulated servo's steer_tau
+  EXPECT_LT(d->speed_lag_s, 0.0);  // ... and speed_tau
   EXPECT_TRUE(d->static_relief);
   EXPECT_DOUBLE_EQ(d->replan_people_margin_m, 1.0);
   EXPECT_DOUBLE_EQ(d->replan_max_reverse_m, 10.0);
   EXPECT_DOUBLE_EQ(d->planner_safety_margin_m, 0.15);
-  auto c = load("bisnavd:\n  control: {actuator_lag: {steer_s: 0.12}, static_relief: false}\n  backend:\n" + kScenario +
+  auto c = load("bisnavd:\n  control: {actuator_lag: {steer_s: 0.12, speed_s: 0.25}, static_relief: false}\n  backend:\n" + kScenario +
                 "  planner: {safety_margin_m: 0.2, replan: {people_margin_m: 0.8, max_reverse_m: 25}}\n");
   ASSERT_TRUE(c.ok()) << c.error().toString();
   EXPECT_DOUBLE_EQ(c->steer_lag_s, 0.12);
+  EXPECT_DOUBLE_EQ(c->speed_lag_s, 0.25);
   EXPECT_FALSE(c->static_relief);
   EXPECT_DOUBLE_EQ(c->planner_safety_margin_m, 0.2);
   EXPECT_DOUBLE_EQ(c->replan_people_margin_m, 0.8);
@@ -92,7 +94,9 @@ TEST(ServerConfig, ExecutionOptions) {
   const auto err = [](const Result<ServerConfig>& r) { return r.ok() ? std::string("accepted") : r.error().message; };
   EXPECT_NE(err(load("bisnavd:\n  control: {actuator_lag: {steer_s: 5}}\n  backend:\n" + kScenario)).find("bisnavd.control.actuator_lag.steer_s"),
             std::string::npos);
-  EXPECT_NE(err(load("bisnavd:\n  control: {actuator_lag: {speed_s: 1}}\n  backend:\n" + kScenario)).find("speed_s"), std::string::npos);
+  EXPECT_NE(err(load("bisnavd:\n  control: {actuator_lag: {speed_s: 5}}\n  backend:\n" + kScenario)).find("bisnavd.control.actuator_lag.speed_s"),
+            std::string::npos);
+  EXPECT_NE(err(load("bisnavd:\n  control: {actuator_lag: {brake_s: 1}}\n  backend:\n" + kScenario)).find("brake_s"), std::string::npos);
   EXPECT_NE(err(load("bisnavd:\n  backend:\n" + kScenario + "  planner: {replan: {people_margin_m: -1}}\n")).find("bisnavd.planner.replan.people_margin_m"),
             std::string::npos);
   EXPECT_NE(err(load("bisnavd:\n  backend:\n" + kScenario + "  planner: {replan: {max_reverse_m: 5000}}\n")).find("bisnavd.planner.replan.max_reverse_m"),
