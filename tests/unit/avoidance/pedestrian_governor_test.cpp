@@ -6,26 +6,12 @@
 
 #include <cmath>
 
+#include "tests/unit/test_scans.hpp"
+
 namespace bisnav {
 namespace {
 
-// A scan of a disc of radius 0.25 m at p (laser = vehicle frame); no disc when p is not finite.
-LaserScan scanWithDisc(const Vec2& p, double stamp) {
-  LaserScan s;
-  s.stamp = stamp;
-  s.angle_min = -M_PI / 2;
-  s.angle_increment = M_PI / 360;
-  s.ranges.assign(361, std::nanf(""));
-  if (!std::isfinite(p.x())) return s;
-  for (std::size_t i = 0; i < s.ranges.size(); ++i) {
-    const double a = s.angle(i);
-    const Vec2 u(std::cos(a), std::sin(a));
-    const double b = u.dot(p), c = p.squaredNorm() - 0.0625;
-    const double disc = b * b - c;
-    if (disc >= 0 && b > 0) s.ranges[i] = static_cast<float>(b - std::sqrt(disc));
-  }
-  return s;
-}
+using test::scanWithDisc;
 
 constexpr double kFront = 1.55, kRear = -0.35, kHalf = 0.6;
 

@@ -6,16 +6,14 @@
 
 #include <cmath>
 
+#include "tests/unit/test_scans.hpp"
+
 namespace bisnav {
 namespace {
 
 // 361 beams over 180 deg, all without a return, except a wall at x = wall_x (laser = vehicle frame).
 LaserScan scanAt(double stamp, double wall_x = 1e9) {
-  LaserScan s;
-  s.stamp = stamp;
-  s.angle_min = -M_PI / 2;
-  s.angle_increment = M_PI / 360;
-  s.ranges.assign(361, std::nanf(""));
+  LaserScan s = test::emptyScan(stamp);
   for (std::size_t i = 0; i < s.ranges.size(); ++i) {
     const double c = std::cos(s.angle(i));
     if (c > 1e-6 && wall_x / c < 40.0) s.ranges[i] = static_cast<float>(wall_x / c);
