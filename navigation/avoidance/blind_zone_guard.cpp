@@ -82,14 +82,6 @@ int BlindZoneGuard::rememberedOutOfViewWithin(const Pose2& map_from_vehicle, dou
   return n;
 }
 
-int BlindZoneGuard::rememberedWithin(const Pose2& map_from_vehicle, double radius) const {
-  const Vec2 car(map_from_vehicle.x, map_from_vehicle.y);
-  int n = 0;
-  for (int i = 0; i < count_; ++i)
-    if ((entries_[static_cast<std::size_t>(i)].position - car).norm() <= radius) ++n;
-  return n;
-}
-
 double BlindZoneGuard::rearClearance(const Pose2& map_from_vehicle, double now) const {
   if (!opt_.enabled) return kFree;
   const Pose2 vehicle_from_map = map_from_vehicle.inverse();

@@ -67,10 +67,9 @@ class BlindZoneGuard {
   double limitReverse(double v, double clearance) const { return limitReverse(v, clearance, opt_.stop_distance); }
   double limitReverse(double v, double clearance, double stop_distance) const;
   int remembered() const { return count_; }
-  // Remembered sightings whose last position is within radius (m) of the car's R point.
-  int rememberedWithin(const Pose2& map_from_vehicle, double radius) const;
-  // Of those, the ones not seen for more than min_age_s (s) at `now`: out of the laser's view (beside or
-  // behind the car, occluded); a pedestrian tracked in the field now is known not to be behind the car.
+  // Remembered sightings whose last position is within radius (m) of the car's R point and that were not
+  // seen for more than min_age_s (s) at `now`: out of the laser's view (beside or behind the car,
+  // occluded); a pedestrian tracked in the field now is known not to be behind the car.
   int rememberedOutOfViewWithin(const Pose2& map_from_vehicle, double radius, double now, double min_age_s) const;
   double rearX() const { return rear_x_; }
   double halfWidth() const { return half_width_; }

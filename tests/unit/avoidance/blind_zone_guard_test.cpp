@@ -51,7 +51,7 @@ TEST(BlindZoneGuard, APedestrianTrackedNowIsInViewOneNotSeenForAWhileIsOut) {
   // Seen until t = 1.0 s, 3 m ahead: near the car either way; out of view only once not seen for longer
   // than min_age_s (the runner's reverse gate asks for those: someone who may now be behind the car).
   Seen s(Vec2(3.0, 0.0));
-  EXPECT_EQ(s.guard.rememberedWithin(Pose2{}, 10.0), 1);
+  EXPECT_EQ(s.guard.rememberedOutOfViewWithin(Pose2{}, 10.0, 1.0, -1e9), 1);  // near the car
   EXPECT_EQ(s.guard.rememberedOutOfViewWithin(Pose2{}, 10.0, 1.0, 0.5), 0);   // tracked in the field now
   EXPECT_EQ(s.guard.rememberedOutOfViewWithin(Pose2{}, 10.0, 1.2, 0.5), 0);   // a missed scan or two
   EXPECT_EQ(s.guard.rememberedOutOfViewWithin(Pose2{}, 10.0, 2.0, 0.5), 1);   // not seen for 1 s
