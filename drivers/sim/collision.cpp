@@ -93,13 +93,22 @@ void CollisionMonitor::update(double t, const std::vector<Vec2>& footprint, doub
   for (const auto& p : pedestrians) {
     {
       auto it = seen_.find(p.id);
+      bool appears = false;
       if (it == seen_.end()) {
-        seen_[p.id] = {t, t, p.position};
+        it = seen_.emplace(p.id, Seen{t, t, p.position}).first;
+        appears = true;
       } else {
         // Gone for a while, or a jump no walker makes (a replay restarting its track): a new appearance.
-        if (t - it->second.last_t > 0.25 || (p.position - it->second.last).norm() > 0.5) it->second.appeared = t;
+        if (t - it->second.last_t > 0.25 || (p.position - it->second.last).norm() > 0.5) {
+          it->second.appeared = t;
+          appears = true;
+        }
         it->second.last_t = t;
         it->second.last = p.position;
+      }
+      if (appears) {
+        it->second.appeared_distance = std::max(0.0, polygonCircleDistance(footprint, p.position, p.radius));
+        it->second.appeared_speed = std::abs(car_speed);
       }
     }
     if ((p.position - c0).norm() > ped_search_ + 5.0) continue;
@@ -123,8 +132,17 @@ void CollisionMonitor::update(double t, const std::vector<Vec2>& footprint, doub
                                    : std::abs(car_speed);
         ev.pedestrian_closing_speed = -p.velocity.dot(g.normal);
         ev.at_fault = ev.car_closing_speed > closing_speed_;
-        ev.pedestrian_present_s = t - seen_[p.id].appeared;
+        const Seen& sn = seen_[p.id];
+        ev.pedestrian_present_s = t - sn.appeared;
+        ev.appeared_distance_m = sn.appeared_distance;
+        ev.appeared_car_speed = sn.appeared_speed;
+        if (stopping_decel_ > 0.0) {
+          const double va = sn.appeared_speed;
+          ev.within_stopping = sn.appeared_distance <= va * va / (2.0 * stopping_decel_) &&
+                               ev.pedestrian_present_s < va / stopping_decel_;
+        }
         if (ev.at_fault && ev.pedestrian_present_s < fresh_s_) ++ped_fault_fresh_;
+        if (ev.at_fault && ev.within_stopping) ++ped_fault_stopping_;
         ++ped_count_;
         if (moving) ++ped_moving_;
         if (ev.at_fault) ++ped_fault_;

@@ -42,6 +42,11 @@ struct CollisionEvent {
   Vec2 contact_point = Vec2::Zero();  // q, map frame
   Vec2 normal = Vec2::Zero();         // n, car -> pedestrian
   double pedestrian_present_s = -1.0; // s the pedestrian had been in the world (pedestrians; see pedestrianAtFaultFresh)
+  // Pedestrians: when he (re)appeared, his distance to the footprint (m, >= 0) and the car's |v_F| (m/s);
+  // within_stopping = the car could not have stopped before the contact (see pedestrianAtFaultWithinStopping).
+  double appeared_distance_m = -1.0;
+  double appeared_car_speed = 0.0;
+  bool within_stopping = false;
 };
 
 // Contact geometry of a pedestrian circle and the car footprint: nearest boundary point and the
@@ -82,6 +87,16 @@ class CollisionMonitor {
   // who materialises inside its stopping distance.
   int pedestrianAtFaultFresh() const { return ped_fault_fresh_; }
   void setFreshSeconds(double s) { fresh_s_ = s; }
+  // Diagnosis, not a different rule: at-fault contacts with a pedestrian who (re)appeared INSIDE the car's
+  // stopping envelope, i.e. both (a) his distance to the footprint when he appeared was at most the
+  // braking distance v_a^2 / (2 a) from the car's speed v_a then, and (b) the contact began less than the
+  // braking time v_a / a after he appeared. Braking at the vehicle's limit a from the very instant he
+  // appeared (no sensing delay at all) the car could not have been at rest before the contact: no
+  // controller avoids such a contact. Conservative: his own walking towards the car is ignored, so
+  // someone who appears beyond the braking distance and walks into a braking car is NOT in this class.
+  // a = setStoppingDecel (the vehicle's a_max: the drive saturates there); 0 = off (count 0).
+  int pedestrianAtFaultWithinStopping() const { return ped_fault_stopping_; }
+  void setStoppingDecel(double a) { stopping_decel_ = a; }
   // Minimum clearances so far; negative = never within the search range.
   double minPedestrianClearance() const { return min_ped_; }
   double minStaticClearance() const { return min_static_; }
@@ -94,10 +109,13 @@ class CollisionMonitor {
   std::set<std::pair<int, int>> static_contacts_;  // (cylinder?1:0, index)
   std::set<int> ped_contacts_;
   int static_count_ = 0, static_fault_ = 0, ped_count_ = 0, ped_fault_ = 0, ped_moving_ = 0, ped_fault_fresh_ = 0;
+  int ped_fault_stopping_ = 0;
+  double stopping_decel_ = 0.0;
   double fresh_s_ = 2.0;
   struct Seen {
     double appeared = 0.0, last_t = 0.0;
     Vec2 last = Vec2::Zero();
+    double appeared_distance = -1.0, appeared_speed = 0.0;  // at (re)appearance: to the footprint (m), car |v_F|
   };
   std::map<int, Seen> seen_;  // per pedestrian id: when it (re)appeared
   double min_ped_ = -1.0, min_static_ = -1.0;

@@ -30,6 +30,7 @@ Simulation::Simulation(std::shared_ptr<const World> world, std::shared_ptr<const
       odometry_(model_, cfg_.odometry, streamSeed(cfg_.seed, 2)),
       laser_(laserWithPose(cfg_.laser, *model_, cfg_.laser_pose_set), streamSeed(cfg_.seed, 3)),
       collisions_(cfg_.moving_speed) {
+  collisions_.setStoppingDecel(model_->params().limits.a_max);  // the drive's acceleration saturation
   history_.emplace_back(0.0, cfg_.initial.pose());
   odometry_.measure(0.0, cfg_.initial.v, cfg_.initial.phi);
 }

@@ -167,6 +167,9 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
                           {"at_fault", e.at_fault}, {"car_speed", r4(e.car_speed)},
                           {"while_moving", e.while_moving}, {"car_closing_speed", r4(e.car_closing_speed)},
                           {"pedestrian_present_s", r4(e.pedestrian_present_s)},
+                          {"appeared_distance_m", r4(e.appeared_distance_m)},
+                          {"appeared_car_speed", r4(e.appeared_car_speed)},
+                          {"within_stopping", e.within_stopping},
                           {"pedestrian_closing_speed", r4(e.pedestrian_closing_speed)},
                           {"contact", {r4(e.contact_point.x()), r4(e.contact_point.y())}},
                           {"normal", {r4(e.normal.x()), r4(e.normal.y())}}};
@@ -200,7 +203,8 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
                      {"pedestrian", col.pedestrianCollisions()},
                      {"pedestrian_at_fault", col.pedestrianAtFault()},
                      {"pedestrian_while_moving", col.pedestrianWhileMoving()},
-                     {"pedestrian_at_fault_fresh", col.pedestrianAtFaultFresh()}};
+                     {"pedestrian_at_fault_fresh", col.pedestrianAtFaultFresh()},
+                     {"pedestrian_at_fault_within_stopping", col.pedestrianAtFaultWithinStopping()}};
   auto clr = [](double v) { return v < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
   m["min_clearance_m"] = {{"pedestrian", clr(col.minPedestrianClearance())}, {"static", clr(col.minStaticClearance())}};
   m["end_reason"] = end_reason;

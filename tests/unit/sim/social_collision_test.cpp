@@ -139,6 +139,46 @@ TEST(SimCollision, AtFaultWithAPedestrianWhoJustAppearedIsCountedAsFresh) {
   EXPECT_LT(fresh.events()[0].pedestrian_present_s, 0.5);
 }
 
+TEST(SimCollision, AtFaultInsideTheStoppingEnvelopeIsCountedAsWithinStopping) {
+  WorldSpec s;
+  auto w = World::create(s);
+  ASSERT_TRUE(w.ok());
+  // Car at 1 m/s, a = 0.8 m/s^2: braking distance 0.625 m, braking time 1.25 s.
+  const auto run = [&](Vec2 appear_at, double appear_t, double decel) {
+    CollisionMonitor mon;
+    mon.setStoppingDecel(decel);
+    Pedestrian p;
+    p.id = 3;
+    for (int k = 0; k <= 60; ++k) {
+      const double t = 0.1 * k;
+      if (t + 1e-9 < appear_t) {
+        mon.update(t, carAt(t, 0.0), 1.0, **w, {});
+      } else {
+        p.position = appear_at;
+        mon.update(t, carAt(t, 0.0), 1.0, **w, {p});
+      }
+    }
+    return mon;
+  };
+  // Appears standing 0.3 m ahead of the front (x + 1 = 3 at t = 2; radius 0.25): inside the envelope,
+  // contact 0.3 s later.
+  CollisionMonitor in = run(Vec2(3.55, 0.0), 2.0, 0.8);
+  ASSERT_EQ(in.pedestrianAtFault(), 1);
+  EXPECT_EQ(in.pedestrianAtFaultWithinStopping(), 1);
+  ASSERT_EQ(in.events().size(), 1u);
+  EXPECT_TRUE(in.events()[0].within_stopping);
+  EXPECT_NEAR(in.events()[0].appeared_distance_m, 0.3, 1e-9);
+  EXPECT_NEAR(in.events()[0].appeared_car_speed, 1.0, 1e-12);
+  // Appears 1.0 m ahead: beyond the braking distance, so braking at once would have stopped the car:
+  // at fault and NOT within stopping (still fresh: present 1.0 s).
+  CollisionMonitor out = run(Vec2(4.25, 0.0), 2.0, 0.8);
+  ASSERT_EQ(out.pedestrianAtFault(), 1);
+  EXPECT_EQ(out.pedestrianAtFaultWithinStopping(), 0);
+  EXPECT_EQ(out.pedestrianAtFaultFresh(), 1);
+  // Off (no decel given): never counted.
+  EXPECT_EQ(run(Vec2(3.55, 0.0), 2.0, 0.0).pedestrianAtFaultWithinStopping(), 0);
+}
+
 TEST(SimCollision, PedestrianWalkingIntoStoppedCarIsNotAtFault) {
   WorldSpec s;
   auto w = World::create(s);
