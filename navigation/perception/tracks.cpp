@@ -121,13 +121,22 @@ PredictionSummary MovingObstacleTracker::shortenSectors(SectorDistances& sectors
     const double r = p.norm();
     if (r < 1e-6) continue;
     const double closing = -w.dot(p) / r;
-    if (closing > 0.0) {
-      const double ttc = r / closing;
-      s.min_ttc_s = std::min(s.min_ttc_s, ttc);
-      shorten(p, std::max(opt_.min_distance, r - closing * std::min(opt_.horizon_s, ttc)));
+    if (closing > 0.0) s.min_ttc_s = std::min(s.min_ttc_s, r / closing);
+    // Where the pedestrian will be: the constant-velocity path over [0, horizon_s], sampled, plus its
+    // closest approach to the laser; each point shortens the sector it lies in to its range.
+    const int n = std::max(1, opt_.prediction_samples);
+    for (int k = 1; k <= n; ++k) {
+      const Vec2 q = p + w * (opt_.horizon_s * k / n);
+      shorten(q, std::max(opt_.min_distance, q.norm()));
     }
-    const Vec2 q = p + w * opt_.horizon_s;
-    shorten(q, std::max(opt_.min_distance, q.norm()));
+    const double w2 = w.squaredNorm();
+    if (w2 > 1e-12) {
+      const double t_star = std::clamp(-w.dot(p) / w2, 0.0, opt_.horizon_s);
+      const Vec2 q = p + w * t_star;
+      // Heading (almost) straight at the laser: the closest point is at the laser itself and has no
+      // bearing of its own; it is on the pedestrian's current bearing.
+      shorten(q.norm() > opt_.min_distance ? q : p, std::max(opt_.min_distance, q.norm()));
+    }
   }
   return s;
 }

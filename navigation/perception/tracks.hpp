@@ -10,10 +10,14 @@
 //
 // Prediction (shortenSectors): for every confirmed track moving faster than moving_speed, with position p
 // and velocity w in the laser frame (only the pedestrian's own motion: the car's motion is the
-// avoidance's business), the closing speed is c = -w.p/|p| and the time to collision ttc = |p|/c (c > 0).
-// Then
-//   * the sector containing p gets min(D, max(min_distance, |p| - c * min(horizon_s, ttc))),
-//   * the sector containing q = p + w * horizon_s (where the pedestrian will be) gets min(D, |q|).
+// avoidance's business), the points q(t) = p + w t where the pedestrian will be, at
+// t = horizon_s k / prediction_samples (k = 1..prediction_samples) and at his closest approach to the
+// laser t* = clamp(-w.p / |w|^2, 0, horizon_s), each give the sector containing q(t) min(D, max(min_distance, |q(t)|)).
+// A pedestrian heading at the laser thus shortens his own sector to his range at the horizon (or to
+// min_distance when he gets there sooner), one passing beside the car only the sectors he will cross, at the
+// ranges he will be at (session 6: the former radial rule |p| - c min(horizon_s, ttc), c = -w.p/|p|, put a
+// passer-by walking 1 m beside the car at min_distance straight ahead and stopped the car for every
+// pedestrian streaming past it: citr_front). min_ttc_s (telemetry) is still |p| / c over the closing tracks.
 // Disabled (options.predict = false) the distances are left unchanged, for comparison.
 //
 // Capacity is fixed at construction (max_points, max_tracks): update() never allocates.
@@ -39,6 +43,7 @@ struct TrackerOptions {
   double moving_speed = 0.3;        // m/s
   double max_speed = 3.0;           // m/s, velocity estimates are clamped to this
   double horizon_s = 1.5;           // s
+  int prediction_samples = 6;       // points on the predicted path over the horizon (0.25 s apart by default)
   double min_distance = 0.05;       // m
   int max_points = 2048;
   int max_tracks = 64;

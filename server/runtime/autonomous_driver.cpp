@@ -194,6 +194,11 @@ class AutonomousDriver final : public ScenarioDriver {
       line["tracks"] = t.moving_tracks;
       line["rear_clear"] = t.rear_clear_m >= 1e8 ? nlohmann::json(nullptr) : nlohmann::json(r4(t.rear_clear_m));
       line["remembered"] = t.remembered_tracks;
+      line["fused_v"] = r4(t.fused_v);
+      line["gov"] = t.governor_cap >= 1e8 ? nlohmann::json(nullptr) : nlohmann::json(r4(t.governor_cap));
+      if (t.stop_band) line["band"] = true;
+      line["blocked"] = std::round(t.blocked_for_s * 100) / 100;
+      line["tau_rate"] = std::round(t.tau_rate * 1e3) / 1e3;
       line["tick_us"] = std::round(t.tick_us);
       if (t.trajectory_id != 0 && t.trajectory_id != logged_trajectory_) {
         // The whole plan once per trajectory (t, y, dy, ddy, dddy, v, phi, kappa, dir), for analysis.

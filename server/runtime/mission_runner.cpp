@@ -137,6 +137,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   tel_.replan = ReplanReason::kNone;
   tel_.has_distribution = false;
   tel_.governor_cap = 1e9;
+  tel_.stop_band = false;
 
   // 1. Hand-over of a new plan (a pointer swap; the old trajectory is released here).
   bool new_plan = false;
@@ -256,6 +257,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   if (opt_.use_avoidance) {
     const AvoidanceResult r = avoidance_.fuse(desired.v, desired.phi, sectors_.view());
     avoided = {r.v, r.phi};
+    tel_.fused_v = r.v;
     // Reversing: nothing behind is in the laser's field; cap by the remembered tracks.
     tel_.rear_clear_m = blind_.rearClearance(pose, now);
     avoided.v = blind_.limitReverse(avoided.v, tel_.rear_clear_m);
@@ -287,8 +289,10 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     // still there traps the car next to a parked car it came within ~1 m of (each replan then starts
     // with a slow move the band zeroes: zara01 seed 1 stood blocked through 35 replans).
     const bool only_mapped_near = static_map_ && sel.mode == ControlMode::kFlat && unmapped_near_m_ > opt_.stop_band_unmapped_m;
-    if (!only_mapped_near && std::fabs(avoided.v) < opt_.avoidance_stop_speed && std::fabs(avoided.v) < 0.5 * std::fabs(desired.v))
+    if (!only_mapped_near && std::fabs(avoided.v) < opt_.avoidance_stop_speed && std::fabs(avoided.v) < 0.5 * std::fabs(desired.v)) {
+      tel_.stop_band = avoided.v != 0.0;
       avoided.v = 0.0;
+    }
     if (want_distribution_.load(std::memory_order_relaxed)) {
       avoidance_.fusedGrid(grid_);
       tel_.has_distribution = true;
@@ -305,6 +309,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   // 9. Replanning triggers.
   const bool at_end = sel.tau >= trajectory_->duration() - 1e-9;
   const ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end}, dt);
+  tel_.blocked_for_s = monitor_.blockedFor();
   if (rr != ReplanReason::kNone && !replan_pending_ && planner_) {
     ReplanRequest req;
     req.sequence = ++replans_;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "tests/unit/test_scans.hpp"
@@ -58,6 +59,52 @@ TEST(Tracks, ClosingPedestrianShortensItsSectorAndPredictionCanBeSwitchedOff) {
   const auto off = tr.shortenSectors(d2, so, Pose2{}, Pose2{});
   EXPECT_EQ(off.shortened, 0);
   EXPECT_EQ(d2.d[static_cast<std::size_t>(i)], before);
+}
+
+// A pedestrian walking towards the car 1.2 m to the left of the laser passes beside it: the sectors he
+// will cross get the ranges he will be at (>= 1.2 m), the one straight ahead-left where he is now is not
+// shortened (the former radial rule |p| - c min(horizon, ttc) made it 1.7 m: citr_front stood for minutes
+// next to a stream of passers-by).
+TEST(Tracks, PasserByShortensOnlyTheSectorsHeWillCrossToHisRangeThere) {
+  MovingObstacleTracker tr;
+  const Vec2 v(-1.1, 0.0);
+  const Vec2 p0(5.2, 1.2);
+  for (int k = 0; k <= 20; ++k) tr.update(scanWithDisc(p0 + v * (k * 0.1), k * 0.1), Pose2{});
+  const Vec2 now = p0 + v * 2.0;  // (3.0, 1.2): bearing 21.8 deg, sector 4 (0..22.5 deg)
+  SectorOptions so;
+  SectorDistances d;
+  computeSectorDistances(scanWithDisc(now, 2.0), so, d);
+  ASSERT_EQ(SectorDistances::sectorOf(std::atan2(now.y(), now.x()), so), 4);
+  const SectorDistances before = d;
+  tr.shortenSectors(d, so, Pose2{}, Pose2{});
+  EXPECT_GE(d.d[4], before.d[4] - 1e-9);  // where he is: not shortened (the radial rule gave 1.7 m)
+  EXPECT_GT(d.d[4], 2.7);
+  // Where he will be within the 1.5 s horizon: about (1.35, 1.2) at 41.6 deg, sector 5, 1.8 m (the track
+  // is the visible arc's centroid, 0.1-0.2 m nearer than the centre).
+  EXPECT_LT(d.d[5], before.d[5]);
+  EXPECT_GT(d.d[5], 1.3);
+  EXPECT_LT(d.d[5], 1.95);
+  for (int i : {0, 1, 2, 3, 6, 7}) EXPECT_EQ(d.d[static_cast<std::size_t>(i)], before.d[static_cast<std::size_t>(i)]) << i;
+}
+
+// Heading at the laser (0.2 m to its left) and reaching it within the horizon: his own sector reads where
+// he will be in ~0.75 s, the sectors he then crosses beside the laser less than 0.3 m.
+TEST(Tracks, PedestrianReachingTheLaserWithinTheHorizonReadsMinDistance) {
+  TrackerOptions o;
+  MovingObstacleTracker tr(o);
+  const Vec2 v(-1.2, 0.0);
+  const Vec2 p0(4.0, 0.2);
+  for (int k = 0; k <= 20; ++k) tr.update(scanWithDisc(p0 + v * (k * 0.1), k * 0.1), Pose2{});
+  const Vec2 now = p0 + v * 2.0;  // (1.6, 0.2), 1.3 s from the laser
+  SectorOptions so;
+  SectorDistances d;
+  computeSectorDistances(scanWithDisc(now, 2.0), so, d);
+  tr.shortenSectors(d, so, Pose2{}, Pose2{});
+  const int i = SectorDistances::sectorOf(std::atan2(now.y(), now.x()), so);
+  EXPECT_LE(d.d[static_cast<std::size_t>(i)], 0.8);
+  double nearest = 1e9;
+  for (int k = 0; k < d.count; ++k) nearest = std::min(nearest, d.d[static_cast<std::size_t>(k)]);
+  EXPECT_LE(nearest, 0.3);
 }
 
 TEST(Tracks, CrossingPedestrianAppearsInTheFrontSector) {
