@@ -14,7 +14,7 @@ PedestrianGovernor::PedestrianGovernor(const PedestrianGovernorOptions& options,
 }
 
 bool PedestrianGovernor::conflict(double u, double sign, const BlindZoneGuard& memory, const Pose2& vehicle_from_map,
-                                  double now, int* count) const {
+                                  double now, int* count, int* first) const {
   const double big_t = opt_.lag_s + u / opt_.decel;
   const double c = std::cos(vehicle_from_map.theta), s = std::sin(vehicle_from_map.theta);
   bool any = false;
@@ -40,6 +40,7 @@ bool PedestrianGovernor::conflict(double u, double sign, const BlindZoneGuard& m
     }
     if (hit) {
       any = true;
+      if (first && *first < 0) *first = i;
       if (!count) return true;
       ++*count;
     }
@@ -57,7 +58,7 @@ GovernorResult PedestrianGovernor::limit(double v, const BlindZoneGuard& memory,
   const double sign = v > 0.0 ? 1.0 : -1.0;
   const double u_in = std::fabs(v);
   int n = 0;
-  if (!conflict(u_in, sign, memory, vehicle_from_map, now, &n)) return r;
+  if (!conflict(u_in, sign, memory, vehicle_from_map, now, &n, &r.first)) return r;
   r.conflicts = n;
   double lo = 0.0, hi = u_in;
   if (conflict(0.0, sign, memory, vehicle_from_map, now, nullptr)) {

@@ -56,6 +56,7 @@ struct GovernorResult {
   double cap = 0.0;      // m/s, |V| allowed (>= |input| when not limiting)
   bool limited = false;  // the cap lowered |V|
   int conflicts = 0;     // pedestrians in conflict at the input speed
+  int first = -1;        // memory index of the first pedestrian in conflict at the input speed (diagnostics), -1: none
 };
 
 class PedestrianGovernor {
@@ -72,7 +73,7 @@ class PedestrianGovernor {
 
  private:
   bool conflict(double u, double sign, const BlindZoneGuard& memory, const Pose2& vehicle_from_map, double now,
-                int* count) const;
+                int* count, int* first = nullptr) const;
   PedestrianGovernorOptions opt_;
   double front_x_, rear_x_, half_width_;
 };

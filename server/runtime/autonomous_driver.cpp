@@ -197,6 +197,8 @@ class AutonomousDriver final : public ScenarioDriver {
       line["fused_v"] = r4(t.fused_v);
       line["gov"] = t.governor_cap >= 1e8 ? nlohmann::json(nullptr) : nlohmann::json(r4(t.governor_cap));
       if (t.stop_band) line["band"] = true;
+      if (t.governor_who[4] >= 0.0)
+        line["gov_who"] = {r4(t.governor_who[0]), r4(t.governor_who[1]), r4(t.governor_who[2]), r4(t.governor_who[3]), r4(t.governor_who[4])};
       line["blocked"] = std::round(t.blocked_for_s * 100) / 100;
       line["tau_rate"] = std::round(t.tau_rate * 1e3) / 1e3;
       line["tick_us"] = std::round(t.tick_us);

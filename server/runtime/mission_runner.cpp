@@ -281,6 +281,14 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     const GovernorResult g = governor_.limit(avoided.v, blind_, pose, now);
     avoided.v = g.v;
     tel_.governor_cap = g.limited ? g.cap : 1e9;
+    tel_.governor_who[4] = -1.0;
+    if (g.limited && g.first >= 0) {
+      const BlindZoneGuard::Entry& e = blind_.entry(g.first);
+      const Pose2 inv = pose.inverse();
+      const Vec2 q = inv * e.position;
+      const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+      tel_.governor_who = {q.x(), q.y(), c * e.velocity.x() + sn * e.velocity.y(), -sn * e.velocity.x() + c * e.velocity.y(), now - e.seen};
+    }
     // Stop band: the sub-models scale V_d (mu_V = V_d sig(D)), so with a pedestrian at contact and a
     // high desired speed the argmax still creeps at ~0.05 m/s (a moving car at contact). Once the
     // avoidance has braked below avoidance_stop_speed, hold the car still.

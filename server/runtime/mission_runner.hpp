@@ -145,6 +145,7 @@ struct TickTelemetry {
   double rear_clear_m = 1e9;              // blind-zone guard: free distance behind the rear bumper (also the seen-free depth when reversing)
   int remembered_tracks = 0;
   double governor_cap = 1e9;              // m/s, |V| the pedestrian governor allowed (1e9 = not limiting)
+  std::array<double, 5> governor_who{0.0, 0.0, 0.0, 0.0, -1.0};  // the first pedestrian the governor stopped for: x, y, vx, vy (R frame, m, m/s), age (s); age < 0: none
   double fused_v = 0.0;                   // m/s, the Bayesian fusion's V before the reverse guards, governor and stop band
   bool stop_band = false;                 // the stop band zeroed the command this tick
   double blocked_for_s = 0.0;             // s, the replan monitor's blocked time
