@@ -63,7 +63,7 @@ TEST(Tracks, ClosingPedestrianShortensItsSectorAndPredictionCanBeSwitchedOff) {
 
 // A pedestrian walking towards the car 1.2 m to the left of the laser passes beside it: the sectors he
 // will cross get the ranges he will be at (>= 1.2 m), the one straight ahead-left where he is now is not
-// shortened (the former radial rule |p| - c min(horizon, ttc) made it 1.7 m: citr_front stood for minutes
+// shortened (the former radial rule |p| - c min(horizon, ttc) made it 1.5 m: citr_front stood for minutes
 // next to a stream of passers-by).
 TEST(Tracks, PasserByShortensOnlyTheSectorsHeWillCrossToHisRangeThere) {
   MovingObstacleTracker tr;
@@ -77,7 +77,7 @@ TEST(Tracks, PasserByShortensOnlyTheSectorsHeWillCrossToHisRangeThere) {
   ASSERT_EQ(SectorDistances::sectorOf(std::atan2(now.y(), now.x()), so), 4);
   const SectorDistances before = d;
   tr.shortenSectors(d, so, Pose2{}, Pose2{});
-  EXPECT_GE(d.d[4], before.d[4] - 1e-9);  // where he is: not shortened (the radial rule gave 1.7 m)
+  EXPECT_GE(d.d[4], before.d[4] - 1e-9);  // where he is: not shortened (the radial rule gave 1.49 m)
   EXPECT_GT(d.d[4], 2.7);
   // Where he will be within the 1.5 s horizon: about (1.35, 1.2) at 41.6 deg, sector 5, 1.8 m (the track
   // is the visible arc's centroid, 0.1-0.2 m nearer than the centre).
