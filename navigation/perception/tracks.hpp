@@ -13,9 +13,9 @@
 // avoidance's business), the points q(t) = p + w t where the pedestrian will be, at
 // t = horizon_s k / prediction_samples (k = 1..prediction_samples) and at his closest approach to the
 // laser t* = clamp(-w.p / |w|^2, 0, horizon_s), each give the sector containing q(t) min(D, max(min_distance, |q(t)|)).
-// A pedestrian heading at the laser thus shortens his own sector to his range at the horizon (or to
-// min_distance when he gets there sooner), one passing beside the car only the sectors he will cross, at the
-// ranges he will be at (session 6: the former radial rule |p| - c min(horizon_s, ttc), c = -w.p/|p|, put a
+// A pedestrian heading at the laser thus shortens his own sector to his range at the horizon (when he
+// gets there sooner: the sectors he passes the laser in to his distance from it, min_distance if he walks
+// into it), one passing beside the car only the sectors he will cross, at the ranges he will be at (session 6: the former radial rule |p| - c min(horizon_s, ttc), c = -w.p/|p|, put a
 // passer-by walking 1 m beside the car at min_distance straight ahead and stopped the car for every
 // pedestrian streaming past it: citr_front). min_ttc_s (telemetry) is still |p| / c over the closing tracks.
 // Disabled (options.predict = false) the distances are left unchanged, for comparison.
