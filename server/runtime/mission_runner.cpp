@@ -137,6 +137,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   tel_.replan = ReplanReason::kNone;
   tel_.has_distribution = false;
   tel_.governor_cap = 1e9;
+  tel_.stop_band = false;
 
   // 1. Hand-over of a new plan (a pointer swap; the old trajectory is released here).
   bool new_plan = false;
@@ -256,6 +257,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   if (opt_.use_avoidance) {
     const AvoidanceResult r = avoidance_.fuse(desired.v, desired.phi, sectors_.view());
     avoided = {r.v, r.phi};
+    tel_.fused_v = r.v;
     // Reversing: nothing behind is in the laser's field; cap by the remembered tracks.
     tel_.rear_clear_m = blind_.rearClearance(pose, now);
     avoided.v = blind_.limitReverse(avoided.v, tel_.rear_clear_m);
@@ -279,6 +281,14 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     const GovernorResult g = governor_.limit(avoided.v, blind_, pose, now);
     avoided.v = g.v;
     tel_.governor_cap = g.limited ? g.cap : 1e9;
+    tel_.governor_who[4] = -1.0;
+    if (g.limited && g.first >= 0) {
+      const BlindZoneGuard::Entry& e = blind_.entry(g.first);
+      const Pose2 inv = pose.inverse();
+      const Vec2 q = inv * e.position;
+      const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+      tel_.governor_who = {q.x(), q.y(), c * e.velocity.x() + sn * e.velocity.y(), -sn * e.velocity.x() + c * e.velocity.y(), now - e.seen};
+    }
     // Stop band: the sub-models scale V_d (mu_V = V_d sig(D)), so with a pedestrian at contact and a
     // high desired speed the argmax still creeps at ~0.05 m/s (a moving car at contact). Once the
     // avoidance has braked below avoidance_stop_speed, hold the car still.
@@ -287,8 +297,10 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     // still there traps the car next to a parked car it came within ~1 m of (each replan then starts
     // with a slow move the band zeroes: zara01 seed 1 stood blocked through 35 replans).
     const bool only_mapped_near = static_map_ && sel.mode == ControlMode::kFlat && unmapped_near_m_ > opt_.stop_band_unmapped_m;
-    if (!only_mapped_near && std::fabs(avoided.v) < opt_.avoidance_stop_speed && std::fabs(avoided.v) < 0.5 * std::fabs(desired.v))
+    if (!only_mapped_near && std::fabs(avoided.v) < opt_.avoidance_stop_speed && std::fabs(avoided.v) < 0.5 * std::fabs(desired.v)) {
+      tel_.stop_band = avoided.v != 0.0;
       avoided.v = 0.0;
+    }
     if (want_distribution_.load(std::memory_order_relaxed)) {
       avoidance_.fusedGrid(grid_);
       tel_.has_distribution = true;
@@ -305,6 +317,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   // 9. Replanning triggers.
   const bool at_end = sel.tau >= trajectory_->duration() - 1e-9;
   const ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end}, dt);
+  tel_.blocked_for_s = monitor_.blockedFor();
   if (rr != ReplanReason::kNone && !replan_pending_ && planner_) {
     ReplanRequest req;
     req.sequence = ++replans_;
