@@ -18,12 +18,56 @@ CommandLimitTable limitTableFrom(const VehicleLimits& l) {
   return t;
 }
 
-LimitedCommand CommandLimiter::apply(const Command& desired, double dt) {
+namespace {
+// Largest |a| from which a ramp-down at j (planned with 0.8 j, so the last partial step stays within j)
+// in steps of dt still lands within the speed gap |e|:  a^2/(2 j) + a dt/2 = |e|.
+double landingAccel(double j, double dt, double mag) {
+  const double jp = 0.8 * j;
+  return 0.5 * (std::sqrt(jp * jp * dt * dt + 8.0 * jp * mag) - jp * dt);
+}
+}  // namespace
+
+void CommandLimiter::predict(double measured_v) {
+  if (!(servo_.tau_s > 0.0)) return;
+  if (have_cmd_ && dt_prev_ > 0.0) {
+    // The previous command v_ held for dt_prev_ through the first-order servo, saturated at a_max.
+    const double k = 1.0 - std::exp(-dt_prev_ / servo_.tau_s);
+    const double lim = table_.a_max * dt_prev_;
+    const double dv = std::clamp((v_ - vp_) * k, -lim, lim);
+    vp_ += dv;
+    ap_ = dv / dt_prev_;
+  }
+  if (std::isfinite(measured_v) && dt_prev_ > 0.0) {
+    const double c = servo_.correction_s > 0.0 ? std::min(1.0, dt_prev_ / servo_.correction_s) : 1.0;
+    vp_ += c * (measured_v - vp_);
+  }
+}
+
+void CommandLimiter::guard(double target, double v_prev, double dt, LimitedCommand& out) {
+  if (!(servo_.tau_s > 0.0)) return;
+  const double s = target > 0.0 ? 1.0 : (target < 0.0 ? -1.0 : 0.0);
+  if (s == 0.0 || s * vp_ < 0.0) return;  // stopping, or still moving against the target's direction
+  const double g = (1.0 - std::exp(-dt / servo_.tau_s)) / dt;  // tick-mean accel per m/s of command - speed
+  const double a_cmd = g * s * (v_ - vp_);                     // what this command would do, along s
+  // No landing bound here: the command itself never passes the target (the ramp above), so neither does
+  // the car behind a first-order servo; a true-speed landing bound chopped the acceleration of a car
+  // already close to a lowered target within one tick (uni_examples seed 2: true jerk -12 m/s^3).
+  const double a_cap = std::min(table_.a_max, s * ap_ + table_.j_max * dt);
+  if (a_cmd <= a_cap) return;
+  double v = vp_ + s * a_cap / g;
+  if (s * v < 0.0) v = 0.0;  // never through zero (the car is braking to a stop: let it)
+  a_ = (v - v_prev) / dt;  // the command's own acceleration (the jerk bound's memory)
+  v_ = v;
+  out.flags |= kLimitServo;
+}
+
+LimitedCommand CommandLimiter::apply(const Command& desired, double dt, double measured_v) {
   LimitedCommand out;
   if (!(dt > 0.0)) {
     out.command = {v_, phi_};
     return out;
   }
+  predict(measured_v);
   Command d = desired;
   if (!std::isfinite(d.v) || !std::isfinite(d.phi)) {
     out.flags |= kLimitInvalidInput;
@@ -54,11 +98,8 @@ LimitedCommand CommandLimiter::apply(const Command& desired, double dt) {
                         std::fabs(a_in - a_need) <= j_lim * dt + 1e-12;
   v_in_ = target;
   have_input_ = true;
-  // Largest a from which a ramp-down at j_lim in steps of dt still lands on the target:
-  // a^2/(2 j) + a dt/2 = |e|  ->  a = (sqrt(j^2 dt^2 + 8 j |e|) - j dt) / 2, planned with 0.8 j so that
-  // the last (partial) step of the ramp stays within j as well.
-  const double jp = 0.8 * j_lim;
-  const double a_ramp = 0.5 * (std::sqrt(jp * jp * dt * dt + 8.0 * jp * mag) - jp * dt);
+  // Largest a from which a ramp-down at j_lim in steps of dt still lands on the target (landingAccel).
+  const double a_ramp = landingAccel(j_lim, dt, mag);
   double a_target = feasible ? mag / dt : std::min({mag / dt, a_lim, a_ramp});
   if (a_target < mag / dt) out.flags |= braking ? kLimitBrake : kLimitAccel;
   a_target = std::copysign(a_target, e);
@@ -67,8 +108,13 @@ LimitedCommand CommandLimiter::apply(const Command& desired, double dt) {
   if (a != a_target) out.flags |= kLimitJerk;
   if (a * e < 0.0 && std::fabs(a) > std::fabs(a_)) a = 0.0;  // never push away from the target
   if (std::fabs(a) * dt > mag) a = e / dt;                  // land exactly
+  const double v_prev = v_;
   v_ += a * dt;
   a_ = a;
+  // The car behind its speed servo: never faster than the vehicle's limits (the servo guard).
+  guard(target, v_prev, dt, out);
+  dt_prev_ = dt;
+  have_cmd_ = true;
   // Steering bound and rate.
   const double pt = std::clamp(d.phi, -table_.phi_max, table_.phi_max);
   if (pt != d.phi) out.flags |= kLimitSteer;
@@ -77,7 +123,7 @@ LimitedCommand CommandLimiter::apply(const Command& desired, double dt) {
   if (dp != pt - phi_) out.flags |= kLimitSteerRate;
   phi_ += dp;
   out.command = {v_, phi_};
-  out.accel = a;
+  out.accel = a_;
   return out;
 }
 

@@ -9,8 +9,22 @@
 // A desired speed reachable this tick within those bounds (|dv/dt| <= a, |d2v/dt2| <= j) is passed
 // through exactly; only beyond them does the limiter shape a jerk-limited approach to the target.
 //
+// Servo guard (session 6, issue 6 "after a slow-down |a| and jerk within the vehicle limits"): the
+// bounds above hold for the COMMAND; the car's speed follows it through the drive's speed servo
+// (first-order lag tau, acceleration saturated at the vehicle's a_max: the actuator model of
+// drivers/sim/vehicle.hpp). After a stop the command may sit far below the still-braking car (the
+// drive brakes at its saturation while the command fell at a_brake_max); a command ramp that starts
+// there makes the REAL acceleration jump from braking to speeding up (uni_examples seed 2, t = 50.6 s:
+// true jerk 2.2-2.6 m/s^3 for 0.4 s against j_max 2). With SpeedServoModel::tau_s > 0 the limiter
+// predicts the car's speed (the model, pulled towards the measured speed with correction_s) and caps a
+// command that would raise the predicted tick-mean acceleration a_p, in the direction of the target,
+// beyond min(a_max, a_p(previous tick) + j_max dt); the
+// command is then v_p + a_cap dt / (1 - exp(-dt / tau)) (the exact first-order step), never through 0.
+// The cap only ever lowers |v| in the direction of motion: braking is never delayed.
+//
 // Units: m/s, m/s^2, m/s^3, rad, rad/s; v is the speed of F. Value type, no allocation, not thread-safe.
 #include <cstdint>
+#include <limits>
 
 #include "navigation/core/command.hpp"
 #include "navigation/kinematics/vehicle_params.hpp"
@@ -28,6 +42,13 @@ struct CommandLimitTable {
   double phi_rate_max = 0.6;     // rad/s
 };
 
+// The drive's speed servo as the limiter predicts it (see the servo guard above).
+struct SpeedServoModel {
+  double tau_s = 0.0;          // s, first-order time constant (actuator_lag.speed_s); 0 = no guard
+  double correction_s = 1.0;   // s, time constant of the prediction's pull towards the measured speed
+                               // (longer: less wheel-speed noise in the command, slower to absorb model error)
+};
+
 // CyCab-class defaults (tech-notes §1, vehicle_params.hpp defaults).
 inline constexpr CommandLimitTable kCycabCommandLimits{};
 
@@ -43,6 +64,7 @@ enum LimiterFlag : std::uint8_t {
   kLimitSteer = 16,
   kLimitSteerRate = 32,
   kLimitInvalidInput = 64,
+  kLimitServo = 128,       // the servo guard lowered the command (predicted acceleration / jerk)
 };
 
 struct LimitedCommand {
@@ -53,19 +75,36 @@ struct LimitedCommand {
 
 class CommandLimiter {
  public:
-  explicit CommandLimiter(const CommandLimitTable& table = kCycabCommandLimits) : table_(table) {}
+  explicit CommandLimiter(const CommandLimitTable& table = kCycabCommandLimits, const SpeedServoModel& servo = {})
+      : table_(table), servo_(servo) {}
 
   // Reset the limiter's memory to the vehicle's current measured speed and steering.
-  void reset(double v, double phi) { v_ = v; phi_ = phi; a_ = 0.0; have_input_ = false; }
-  // Limit `desired` for a tick of dt seconds (dt <= 0 holds the previous output).
-  LimitedCommand apply(const Command& desired, double dt);
+  void reset(double v, double phi) {
+    v_ = v; phi_ = phi; a_ = 0.0; have_input_ = false;
+    vp_ = v; ap_ = 0.0; have_cmd_ = false;
+  }
+  // Limit `desired` for a tick of dt seconds (dt <= 0 holds the previous output). measured_v: the
+  // vehicle's measured speed v_F at this tick (NaN = none: the servo prediction runs on the model alone).
+  LimitedCommand apply(const Command& desired, double dt, double measured_v = std::numeric_limits<double>::quiet_NaN());
 
   const CommandLimitTable& table() const { return table_; }
+  const SpeedServoModel& servo() const { return servo_; }
   Command last() const { return {v_, phi_}; }
+  double predictedSpeed() const { return vp_; }   // m/s, the servo model's v_F at this tick (servo on)
+  double predictedAccel() const { return ap_; }   // m/s^2, its mean over the previous tick
 
  private:
+  // Advances the servo prediction over the previous tick and corrects it with the measurement.
+  void predict(double measured_v);
+  // The servo guard on this tick's command v_ (target: this tick's target speed; v_prev: the last command).
+  void guard(double target, double v_prev, double dt, LimitedCommand& out);
+
   const CommandLimitTable table_;
+  const SpeedServoModel servo_;
   double v_ = 0.0, a_ = 0.0, phi_ = 0.0;
+  double vp_ = 0.0, ap_ = 0.0;  // predicted speed of the car now, its mean acceleration over the last tick
+  double dt_prev_ = 0.0;        // s, the period the previous command is applied for
+  bool have_cmd_ = false;       // a command was issued since reset() (the prediction has something to follow)
   double v_in_ = 0.0;        // the previous (bounded) input speed, for the input's own acceleration
   bool have_input_ = false;
 };

@@ -337,7 +337,7 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   if (options_.j_max > 0) lim.j_max = options_.j_max;
   if (options_.a_lat_max > 0) lim.a_lat_max = options_.a_lat_max;
   if (options_.phi_rate_max > 0) lim.phi_rate_max = options_.phi_rate_max;
-  Result<Trajectory> traj = timeParameterise(path, *model_, lim, options_.dt);
+  Result<Trajectory> traj = timeParameterise(path, *model_, lim, options_.dt, req.start.v);
   if (!traj.ok()) return finish(PlanStatus::kNoPath, "speed profile failed: " + traj.error().message);
   res.trajectory = std::move(traj.value());
   res.trajectory.id = nextPathId(req.seed);

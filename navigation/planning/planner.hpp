@@ -81,7 +81,8 @@ struct PlannerOptions {
 };
 
 struct PlanRequest {
-  VehicleState start;        // R pose and phi (kappa of the start); v ignored (treated as 0)
+  VehicleState start;        // R pose and phi (kappa of the start); v = v_F: the speed profile starts at it
+                             // when the first leg goes that way (a replan while driving), else at rest
   Pose2 goal;                // R pose; goal steering phi = 0
   std::uint64_t seed = 1;    // "search again" = another seed
   double budget_s = 0.0;     // <= 0: PlannerOptions::budget_s

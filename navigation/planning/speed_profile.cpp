@@ -64,7 +64,7 @@ SpeedLimits speedLimitsFrom(const VehicleLimits& l) {
 }
 
 Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const VehicleModel& model,
-                                    const SpeedLimits& lim, double dt) {
+                                    const SpeedLimits& lim, double dt, double v_start) {
   if (path.size() < 2) return makeError(ErrorCode::kInvalidArgument, "time parameterisation needs >= 2 path points");
   if (!(dt > 0.0) || !(lim.v_max > 0) || !(lim.v_reverse_max > 0) || !(lim.a_max > 0) || !(lim.j_max > 0) ||
       !(lim.a_lat_max > 0) || !(lim.phi_rate_max > 0))
@@ -107,6 +107,12 @@ Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const Ve
   }
   for (Segment& sg : segs) {
     const std::size_t n = sg.e - sg.b + 1;
+    // A moving start (a replan while driving): the first segment starts at |v_start| (as v_H) when it
+    // goes the car's way; it holds that speed for the raw time w, so that after the two box filters
+    // (support +-w) the profile starts at exactly v0 with a = j = 0 (continuous with the car's motion).
+    double v0 = 0.0;
+    if (&sg == &segs.front() && std::isfinite(v_start) && v_start * sg.dir > 0.0)
+      v0 = std::abs(v_start) * speedRatio(model, model.phiFromKappa(path[sg.b].kappa));
     std::vector<double> vlim(n), phis(n);
     for (std::size_t k = 0; k < n; ++k) {
       const FlatPoint& f = path[sg.b + k];
@@ -122,13 +128,15 @@ Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const Ve
     bool ok = false;
     double scale = 0.97;
     for (int attempt = 0; attempt < 12 && !ok; ++attempt, scale *= 0.8) {
-      // Forward-backward pass on v(s), v = 0 at both ends.
+      // Forward-backward pass on v(s), v = 0 at both ends (v0 and its hold at a moving start).
       std::vector<double> v(n);
       const double a_eff = 0.95 * lim.a_max;
-      v[0] = 0.0;
+      const double vs = std::min(v0, scale * vlim[0]), hold_m = vs * w;
+      v[0] = vs;
       for (std::size_t k = 1; k < n; ++k) {
         const double ds = path[sg.b + k].s - path[sg.b + k - 1].s;
         v[k] = std::min(scale * vlim[k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * a_eff * ds));
+        if (path[sg.b + k].s - path[sg.b].s <= hold_m) v[k] = std::min(v[k], vs);
       }
       v[n - 1] = 0.0;
       for (std::size_t k = n - 1; k-- > 0;) {
@@ -141,20 +149,26 @@ Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const Ve
         const double ds = path[sg.b + k].s - path[sg.b + k - 1].s;
         t[k] = t[k - 1] + (ds > 0 ? 2.0 * ds / std::max(v[k] + v[k - 1], 1e-6) : 0.0);
       }
-      // Fine grid with zero padding of m samples each side, speed sampled from v(t).
+      // Fine grid with zero padding of m samples each side (a moving start: v[0] before the start, and
+      // the samples before it are dropped after the filter), speed sampled from v(t).
       const int pad = m;
       const int nt = static_cast<int>(std::ceil(t[n - 1] / h)) + 1 + 2 * pad;
-      std::vector<double> v0(static_cast<std::size_t>(nt), 0.0);
+      std::vector<double> vr(static_cast<std::size_t>(nt), 0.0);
       std::size_t idx = 0;
       for (int k = 0; k < nt; ++k) {
         const double tk = (k - pad) * h;
-        if (tk <= 0.0 || tk >= t[n - 1]) continue;
+        if (tk <= 0.0) {
+          vr[static_cast<std::size_t>(k)] = v[0];
+          continue;
+        }
+        if (tk >= t[n - 1]) continue;
         while (idx + 1 < n && t[idx + 1] < tk) ++idx;
         const double dtk = t[idx + 1] - t[idx];
         const double u = dtk > 0 ? (tk - t[idx]) / dtk : 0.0;
-        v0[static_cast<std::size_t>(k)] = v[idx] + u * (v[idx + 1] - v[idx]);
+        vr[static_cast<std::size_t>(k)] = v[idx] + u * (v[idx + 1] - v[idx]);
       }
-      std::vector<double> v2 = boxFilter(boxFilter(v0, m), m);
+      std::vector<double> v2 = boxFilter(boxFilter(vr, m), m);
+      if (v[0] > 0.0) v2.erase(v2.begin(), v2.begin() + pad);
       // Distance: trapezoid, rescaled to end exactly at S.
       std::vector<double> s(v2.size(), 0.0);
       for (std::size_t k = 1; k < v2.size(); ++k) s[k] = s[k - 1] + 0.5 * h * (v2[k] + v2[k - 1]);

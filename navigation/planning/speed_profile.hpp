@@ -4,7 +4,7 @@
 // Input: a densely sampled flat path (FlatPoint, s monotonic, dir = +-1 per sample; a change of dir
 // is a cusp). Per same-direction segment: speed limit v_lim(s) = min(v_max(dir) * |v_H/v_F|,
 // sqrt(a_lat / |kappa|), phi_rate_max * kappa'(phi) / |dkappa/ds|), forward-backward pass with a_max
-// and v = 0 at both ends (cusps, start, goal); then the speed-vs-time profile is smoothed by two
+// and v = 0 at both ends (cusps, start, goal; a moving start: see v_start below); then the speed-vs-time profile is smoothed by two
 // moving averages (widths w1 = w2 = 2 a_max / j_max) which keeps |a| <= a_max, makes |jerk| <=
 // 2 a_max / w = j_max and the time law s(t) C3 (y''' continuous, also across cusps where v = a = j
 // = 0). Every limit is re-checked at every fine step; on a violation the speed limit is scaled down
@@ -31,7 +31,11 @@ struct SpeedLimits {
 
 SpeedLimits speedLimitsFrom(const VehicleLimits& l);
 
+// v_start: the car's speed v_F at the start (signed; a replan while driving). When the first segment goes
+// that way the profile starts at |v_start| (capped by the segment's speed limit) with a = j = 0 instead
+// of at rest, so the hand-over to the new plan is continuous in speed (issue 6 Deliver 5); otherwise,
+// and with v_start = 0, the profile starts at rest.
 Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const VehicleModel& model,
-                                    const SpeedLimits& limits, double dt);
+                                    const SpeedLimits& limits, double dt, double v_start = 0.0);
 
 }  // namespace bisnav

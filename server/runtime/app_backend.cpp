@@ -210,6 +210,7 @@ MissionRunnerOptions AppImpl::runnerOptions(const Pose2& goal) const {
   opt.replan = cfg_.replan;
   opt.flat_law.steer_lead_s = steerLagS();
   opt.flat_law.speed_lead_s = speedLagS();
+  opt.speed_servo.tau_s = speedLagS();  // the limiter's servo guard (command_limiter.hpp)
   return opt;
 }
 

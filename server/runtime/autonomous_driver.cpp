@@ -335,6 +335,7 @@ class AutonomousDriver final : public ScenarioDriver {
     opt.odometry_max_age_s = 4.0 * dt_;
     opt.flat_law.steer_lead_s = cfg_.steer_lag_s;
     opt.flat_law.speed_lead_s = cfg_.speed_lag_s;
+    opt.speed_servo.tau_s = cfg_.speed_lag_s;  // the limiter's servo guard (command_limiter.hpp)
     opt.static_relief = cfg_.relief;
     const Pose2 map_from_odom = start * in.odometry_pose.odom_from_vehicle.inverse();
     std::unique_ptr<Localiser> loc;

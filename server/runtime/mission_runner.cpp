@@ -6,6 +6,7 @@
 #include <ctime>
 #include <utility>
 
+#include "navigation/control/trajectory_reference.hpp"
 #include "navigation/core/angle.hpp"
 
 namespace bisnav {
@@ -90,7 +91,7 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
                 blind_.rearX(), blind_.halfWidth()),
       seen_free_(options.seen_free),
       monitor_(options.replan),
-      limiter_(options.limits),
+      limiter_(options.limits, options.speed_servo),
       grid_(avoidance_.makeDisplayGrid()) {
   if (grid_.values.size() > static_cast<std::size_t>(TickTelemetry::kMaxGrid)) {
     AvoidanceOptions o = avoidance_.options();
@@ -119,7 +120,7 @@ TickTelemetry MissionRunner::latestTelemetry() const {
 
 Command MissionRunner::stopCommand(StopReason r, double dt) {
   tel_.stop = r;
-  const LimitedCommand lc = limiter_.apply(Command::stop(limiter_.last().phi), dt);
+  const LimitedCommand lc = limiter_.apply(Command::stop(limiter_.last().phi), dt, tel_.v);
   tel_.desired = Command::stop(limiter_.last().phi);
   tel_.avoided = tel_.desired;
   tel_.applied = lc.command;
@@ -229,7 +230,17 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   if (now - last_scan_t_ > opt_.scan_max_age_s) return finish(stopCommand(StopReason::kStaleScan, dt));
   if (!trajectory_ || trajectory_->empty()) return finish(stopCommand(StopReason::kNoTrajectory, dt));
   if (new_plan) {
-    selector_.start(0.0);
+    // Hand-over (issue 6 Deliver 5, "switch over without a jerk"): a replan asked while driving starts its
+    // profile at the speed of the request (speed_profile.hpp v_start) from the pose of the request, which
+    // the car has left by the time the plan arrives; it takes over at the sample nearest to the car's flat
+    // point within the time since the request (+ kHandOverSlackS), so position and speed both continue.
+    // A plan from rest starts at 0 as before.
+    double tau0 = 0.0;
+    if (std::fabs(trajectory_->samples.front().state.v) > 0.0 && request_t_ >= 0.0) {
+      const int i = nearestSample(*trajectory_, model_->flatPoint(est), 0.0, std::max(0.0, now - request_t_) + kHandOverSlackS);
+      if (i > 0) tau0 = trajectory_->samples[static_cast<std::size_t>(i)].t;
+    }
+    selector_.start(tau0);
     monitor_.reset();
     replan_pending_ = false;
   }
@@ -298,7 +309,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     }
   }
   // 8. Limiter.
-  const LimitedCommand lc = limiter_.apply(avoided, dt);
+  const LimitedCommand lc = limiter_.apply(avoided, dt, est.v);
   out = lc.command;
   // No compensator re-sync to the applied command (see FlatControlLaw::notifyApplied): the law's own
   // anti-windup bounds its lead over the measured state, and a large deviation hands over to the TTB.
@@ -308,8 +319,8 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   if (rr != ReplanReason::kNone && !replan_pending_ && planner_) {
     ReplanRequest req;
     req.sequence = ++replans_;
-    req.from = est;
-    req.from.v = 0.0;
+    req.from = est;  // with its speed: the new plan starts moving (continuous hand-over, step 1)
+    request_t_ = now;
     req.goal = opt_.goal;
     req.reason = rr;
     req.t = now;

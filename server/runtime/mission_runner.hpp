@@ -106,6 +106,9 @@ struct MissionRunnerOptions {
   TtbOptions ttb;
   ReplanOptions replan;
   CommandLimitTable limits;
+  // The drive's speed servo as the limiter predicts it (command_limiter.hpp "servo guard"); tau_s is the
+  // identified speed-servo time constant (the same actuator_lag.speed_s as flat_law.speed_lead_s); 0 = off.
+  SpeedServoModel speed_servo;
 };
 
 struct ReplanRequest {
@@ -228,6 +231,8 @@ class MissionRunner {
   bool first_tick_ = true;
   bool arrived_ = false;
   bool replan_pending_ = false;
+  double request_t_ = -1.0;  // s, clock time of the last replan request (hand-over window); < 0: none
+  static constexpr double kHandOverSlackS = 2.0;  // s, beyond the time since the request (the car may have been slowed or sped up)
   std::uint64_t replans_ = 0;
   std::uint64_t tick_count_ = 0;
   std::atomic<bool> want_distribution_{false};

@@ -5,3 +5,4 @@ bisnav_add_test(planning_grid_io_test SOURCES grid_io_test.cpp LIBS bisnav_grid_
 bisnav_add_test(planning_cc_path_test SOURCES cc_path_test.cpp LIBS bisnav_planning)
 bisnav_add_test(planning_tpcap_test SOURCES tpcap_case1_test.cpp LIBS bisnav_planning bisnav_distance_field bisnav_grid_io bisnav_config)
 bisnav_add_test(planning_cc_search_test SOURCES cc_search_test.cpp LIBS bisnav_planning bisnav_distance_field)
+bisnav_add_test(planning_speed_profile_test SOURCES speed_profile_test.cpp LIBS bisnav_planning)

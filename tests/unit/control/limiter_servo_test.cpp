@@ -1,0 +1,167 @@
+// The command limiter's servo guard (command_limiter.hpp, session 6): the REAL speed of a car behind a
+// first-order speed servo (lag tau, acceleration saturated at a_max, as drivers/sim) keeps its speed-up
+// acceleration and jerk within the vehicle's a_max / j_max after a stop-and-go, braking is never
+// delayed, and a command the servo can follow within the limits passes unchanged.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "navigation/control/command_limiter.hpp"
+
+namespace bisnav {
+namespace {
+
+constexpr double kDt = 0.05;
+
+// The drive: first-order lag towards the command in 10 ms sub-steps (exact exponential per sub-step),
+// |dv/dt| <= a_max in both directions. Written independently of the limiter's model.
+struct ServoCar {
+  double v = 0.0, tau = 0.3, a_max = 0.8;
+  void step(double cmd, double dt) {
+    const int n = 5;
+    const double h = dt / n;
+    for (int i = 0; i < n; ++i) v += std::clamp((cmd - v) * (1.0 - std::exp(-h / tau)), -a_max * h, a_max * h);
+  }
+};
+
+// Finite differences of the true speed per control period (as server/runtime/exec_metrics.cpp), split
+// as its burst rule: a sample raising a speed-up (a v > 0, j v > 0) is held to j_max.
+struct TrueMotion {
+  bool have_v = false, have_a = false;
+  double v_prev = 0.0, a_prev = 0.0, speedup_a = 0.0, burst_j = 0.0, max_abs_j = 0.0;
+  void add(double v) {
+    if (have_v) {
+      const double a = (v - v_prev) / kDt;
+      if (a * v > 0.0) speedup_a = std::max(speedup_a, std::fabs(a));
+      if (have_a) {
+        const double j = (a - a_prev) / kDt;
+        max_abs_j = std::max(max_abs_j, std::fabs(j));
+        if (a * v > 0.0 && j * v > 0.0) burst_j = std::max(burst_j, std::fabs(j));
+      }
+      a_prev = a;
+      have_a = true;
+    }
+    v_prev = v;
+    have_v = true;
+  }
+};
+
+// The avoidance's stop-and-go: cruising at v0, the desired speed falls to 0 for hold_s (the stop band),
+// then back to v1. Returns the true motion from the start of the stop.
+TrueMotion stopAndGo(const SpeedServoModel& servo, double v0, double hold_s, double v1, double seconds) {
+  CommandLimiter lim(kCycabCommandLimits, servo);
+  ServoCar car;
+  car.v = v0;
+  lim.reset(v0, 0.0);
+  TrueMotion m;
+  const int n = static_cast<int>(seconds / kDt);
+  for (int k = 0; k < n; ++k) {
+    const double t = k * kDt;
+    const double desired = t < hold_s ? 0.0 : v1;
+    const LimitedCommand c = lim.apply({desired, 0.0}, kDt, car.v);
+    car.step(c.command.v, kDt);
+    m.add(car.v);
+  }
+  return m;
+}
+
+TEST(CommandLimiterServo, ReleaseAfterAStopKeepsTheTrueJerkWithinJmax) {
+  const auto& t = kCycabCommandLimits;
+  // 1.0 m/s, stop command for 0.7 s (the car, braking at its 0.8 m/s^2 saturation, is still at ~0.45 m/s
+  // while the command already reached 0), then 1.5 m/s: the uni_examples seed 2 situation at t = 50.6 s.
+  for (double hold : {0.4, 0.7, 1.0}) {
+    SpeedServoModel on;
+    on.tau_s = 0.3;
+    const TrueMotion g = stopAndGo(on, 1.0, hold, 1.5, 8.0);
+    EXPECT_LE(g.speedup_a, t.a_max * 1.05) << "hold " << hold;
+    EXPECT_LE(g.burst_j, t.j_max * 1.05) << "hold " << hold;
+    // The former limiter (no servo model) ramps the command from 0 while the car still brakes: the
+    // true jerk of the release exceeds j_max. This is the mechanism the guard removes.
+    const TrueMotion old = stopAndGo(SpeedServoModel{}, 1.0, hold, 1.5, 8.0);
+    EXPECT_GT(old.burst_j, t.j_max * 1.05) << "hold " << hold;
+  }
+}
+
+TEST(CommandLimiterServo, SpeedUpFromRestAndReverseWithinLimits) {
+  const auto& t = kCycabCommandLimits;
+  for (double target : {1.5, -0.8}) {
+    SpeedServoModel on;
+    on.tau_s = 0.3;
+    CommandLimiter lim(t, on);
+    ServoCar car;
+    TrueMotion m;
+    for (int k = 0; k < 200; ++k) {
+      const LimitedCommand c = lim.apply({target, 0.0}, kDt, car.v);
+      car.step(c.command.v, kDt);
+      m.add(car.v);
+    }
+    EXPECT_NEAR(car.v, target, 1e-3);
+    EXPECT_LE(m.speedup_a, t.a_max * 1.05);
+    EXPECT_LE(m.burst_j, t.j_max * 1.05);
+  }
+}
+
+TEST(CommandLimiterServo, BrakingIsNeverDelayed) {
+  // Slowing down (a stop, or a lower target) gives the same commands with and without the guard.
+  for (double target : {0.0, 0.4}) {
+    SpeedServoModel on;
+    on.tau_s = 0.3;
+    CommandLimiter with(kCycabCommandLimits, on), without;
+    with.reset(1.5, 0.0);
+    without.reset(1.5, 0.0);
+    ServoCar car;
+    car.v = 1.5;
+    for (int k = 0; k < 20; ++k) {
+      const LimitedCommand a = with.apply({target, 0.0}, kDt, car.v);
+      const LimitedCommand b = without.apply({target, 0.0}, kDt);
+      EXPECT_LE(a.command.v, b.command.v + 1e-12) << "tick " << k;
+      car.step(a.command.v, kDt);
+    }
+  }
+}
+
+TEST(CommandLimiterServo, AFollowableCommandPassesUnchanged) {
+  // The flat law's command with its speed lead (v + tau a) on a smooth speed-up, a(t) = A sin^2(pi t / T)
+  // (A = 0.4 m/s^2, T = 2 s: jerk <= 0.63 m/s^3, the command's own acceleration and jerk within the
+  // table): the servo follows it within the limits, so the guard never touches it.
+  SpeedServoModel on;
+  on.tau_s = 0.3;
+  CommandLimiter lim(kCycabCommandLimits, on);
+  ServoCar car;
+  const double kPi = 3.14159265358979323846, A = 0.4, T = 2.0;
+  double v = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const double t = k * kDt;
+    const double a = t < T ? A * std::pow(std::sin(kPi * t / T), 2) : 0.0;
+    const double cmd = v + on.tau_s * a;
+    const LimitedCommand c = lim.apply({cmd, 0.0}, kDt, car.v);
+    EXPECT_FALSE(c.flags & kLimitServo) << "t " << t;
+    EXPECT_NEAR(c.command.v, cmd, 1e-12) << "t " << t;
+    car.step(c.command.v, kDt);
+    v += a * kDt;
+  }
+}
+
+TEST(CommandLimiterServo, PredictionFollowsTheMeasuredSpeed) {
+  // A car that brakes harder than the model's saturation (a stronger brake than a_max): the prediction
+  // is pulled to the measured speed within a few correction time constants.
+  SpeedServoModel on;
+  on.tau_s = 0.3;
+  on.correction_s = 0.5;
+  CommandLimiter lim(kCycabCommandLimits, on);
+  lim.reset(1.5, 0.0);
+  ServoCar car;
+  car.v = 1.5;
+  car.a_max = 2.0;
+  for (int k = 0; k < 60; ++k) {
+    const LimitedCommand c = lim.apply({0.0, 0.0}, kDt, car.v);
+    car.step(c.command.v, kDt);
+  }
+  lim.apply({0.0, 0.0}, kDt, car.v);
+  EXPECT_NEAR(lim.predictedSpeed(), car.v, 0.02);
+}
+
+}  // namespace
+}  // namespace bisnav
