@@ -206,6 +206,61 @@ TEST(MissionRunner, StopsBeforeAnObstacleAndRequestsAReplanWithoutBlocking) {
   EXPECT_LE(max_j, runner.options().limits.j_brake_max + 1e-6);
 }
 
+TEST(MissionRunner, AReplanWhileDrivingHandsOverWithoutSlowingDown) {
+  // Issue 6 Deliver 5 "switch over without a jerk": a replan asked at speed carries the car's speed (the
+  // planner's profile starts at it, speed_profile.hpp v_start) and the new plan, which starts at the
+  // pose of the request, takes over at the sample nearest to the car when it arrives later, so the car
+  // keeps its speed. (Before: the request said v = 0, the hand-over restarted the plan at tau = 0 behind
+  // the car: the car braked to the plan's standstill start and accelerated again.)
+  Rig rig;
+  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.0), 0.0, 0.0, 0.0);
+  const double dt = 0.05;
+  int requests = 0;
+  ReplanRequest last;
+  auto opt = optionsTo(20.0);
+  opt.replan.deviation_max = 0.3;
+  MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock,
+                       [&](const ReplanRequest& r) { ++requests; last = r; });
+  runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 20.0, 1.5)));
+  int n = 0;
+  for (; n < 400 && requests == 0; ++n) {
+    if (n == 200) rig.truth.y += 0.4;  // cruising: the car is pushed off the path (deviation > 0.3 m)
+    rig.clock.set(n * dt);
+    rig.sense(n * dt);
+    rig.act(runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan), dt);
+  }
+  ASSERT_EQ(requests, 1);
+  ASSERT_GT(rig.truth.v, 1.0);
+  EXPECT_NEAR(last.from.v, rig.truth.v, 0.1);  // the request carries the speed
+  // The new plan from the pose of the request at its speed v0 (cruise along y = y0), offered 0.5 s later.
+  const double v0 = last.from.v, x0 = rig.m->flatPoint(last.from).x(), y0 = rig.m->flatPoint(last.from).y();
+  test::FlatLaw law{[=](double t) { return Vec2(x0 + v0 * t, y0); }, [=](double) { return Vec2(v0, 0.0); },
+                    [=](double) { return Vec2(0.0, 0.0); }, [=](double) { return Vec2(0.0, 0.0); }, 1};
+  auto plan = test::sampleTrajectory(*rig.m, law, 20.0, dt);
+  for (auto& smp : plan.samples) smp.state.theta = 0.0;
+  plan.id = 9;
+  ASSERT_NEAR(plan.samples.front().state.v, v0, 1e-6);
+  for (int k = 0; k < 10; ++k, ++n) {
+    rig.clock.set(n * dt);
+    rig.sense(n * dt);
+    rig.act(runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan), dt);
+  }
+  runner.offerTrajectory(std::make_shared<Trajectory>(plan));
+  double min_v = 1e9;
+  for (int k = 0; k < 60; ++k, ++n) {
+    rig.clock.set(n * dt);
+    rig.sense(n * dt);
+    const Command c = runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan);
+    if (k == 0) {
+      EXPECT_EQ(runner.lastTelemetry().trajectory_id, 9u);
+      EXPECT_GT(runner.lastTelemetry().tau, 0.3);  // taken over where the car is, not at the plan's start
+    }
+    min_v = std::min(min_v, c.v);
+    rig.act(c, dt);
+  }
+  EXPECT_GT(min_v, 0.9 * v0);
+}
+
 TEST(MissionRunner, NoHeapAllocationInTheTickAfterStartUp) {
   Rig rig;
   rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.1), 0.0, 0.0, 0.0);
