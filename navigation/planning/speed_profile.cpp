@@ -127,85 +127,115 @@ Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const Ve
     const double S = path[sg.e].s - path[sg.b].s;
     bool ok = false;
     double scale = 0.97;
-    for (int attempt = 0; attempt < 12 && !ok; ++attempt, scale *= 0.8) {
-      // Forward-backward pass on v(s), v = 0 at both ends (v0 and its hold at a moving start).
-      std::vector<double> v(n);
-      const double a_eff = 0.95 * lim.a_max;
-      const double vs = std::min(v0, scale * vlim[0]), hold_m = vs * w;
-      v[0] = vs;
-      for (std::size_t k = 1; k < n; ++k) {
-        const double ds = path[sg.b + k].s - path[sg.b + k - 1].s;
-        v[k] = std::min(scale * vlim[k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * a_eff * ds));
-        if (path[sg.b + k].s - path[sg.b].s <= hold_m) v[k] = std::min(v[k], vs);
+    // A moving start that cannot be met within the limits (e.g. a leg too short to keep v0 for w) is
+    // parameterised again from rest: a replan never fails because the car was moving.
+    for (int pass = 0; pass < 2 && !ok; ++pass) {
+      if (pass == 1) {
+        if (!(v0 > 0.0)) break;
+        v0 = 0.0;
+        scale = 0.97;
       }
-      v[n - 1] = 0.0;
-      for (std::size_t k = n - 1; k-- > 0;) {
-        const double ds = path[sg.b + k + 1].s - path[sg.b + k].s;
-        v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * a_eff * ds));
-      }
-      // Raw time law t(s).
-      std::vector<double> t(n, 0.0);
-      for (std::size_t k = 1; k < n; ++k) {
-        const double ds = path[sg.b + k].s - path[sg.b + k - 1].s;
-        t[k] = t[k - 1] + (ds > 0 ? 2.0 * ds / std::max(v[k] + v[k - 1], 1e-6) : 0.0);
-      }
-      // Fine grid with zero padding of m samples each side (a moving start: v[0] before the start, and
-      // the samples before it are dropped after the filter), speed sampled from v(t).
-      const int pad = m;
-      const int nt = static_cast<int>(std::ceil(t[n - 1] / h)) + 1 + 2 * pad;
-      std::vector<double> vr(static_cast<std::size_t>(nt), 0.0);
-      std::size_t idx = 0;
-      for (int k = 0; k < nt; ++k) {
-        const double tk = (k - pad) * h;
-        if (tk <= 0.0) {
-          vr[static_cast<std::size_t>(k)] = v[0];
-          continue;
+      for (int attempt = 0; attempt < 12 && !ok; ++attempt, scale *= 0.8) {
+        // Forward-backward pass on v(s), v = 0 at both ends; a moving start holds vs over hold_m = vs w
+        // (raw time w), the hold's end inserted exactly (it may fall between two path samples).
+        std::vector<double> v(n);
+        const double a_eff = 0.95 * lim.a_max;
+        const double vs = std::min(v0, scale * vlim[0]), hold_m = vs * w;
+        auto sAt = [&](std::size_t k) { return path[sg.b + k].s - path[sg.b].s; };
+        v[0] = vs;
+        for (std::size_t k = 1; k < n; ++k) {
+          const double s0 = sAt(k - 1), s1 = sAt(k);
+          if (s1 <= hold_m) {
+            v[k] = std::min(scale * vlim[k], v[k - 1]);
+          } else {
+            v[k] = std::min(scale * vlim[k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * a_eff * (s1 - std::max(s0, hold_m))));
+          }
         }
-        if (tk >= t[n - 1]) continue;
-        while (idx + 1 < n && t[idx + 1] < tk) ++idx;
-        const double dtk = t[idx + 1] - t[idx];
-        const double u = dtk > 0 ? (tk - t[idx]) / dtk : 0.0;
-        vr[static_cast<std::size_t>(k)] = v[idx] + u * (v[idx + 1] - v[idx]);
-      }
-      std::vector<double> v2 = boxFilter(boxFilter(vr, m), m);
-      if (v[0] > 0.0) v2.erase(v2.begin(), v2.begin() + pad);
-      // Distance: trapezoid, rescaled to end exactly at S.
-      std::vector<double> s(v2.size(), 0.0);
-      for (std::size_t k = 1; k < v2.size(); ++k) s[k] = s[k - 1] + 0.5 * h * (v2[k] + v2[k - 1]);
-      const double sc = s.back() > 1e-12 ? S / s.back() : 1.0;
-      for (std::size_t k = 0; k < v2.size(); ++k) { s[k] *= sc; v2[k] *= sc; }
-      std::vector<double> a(v2.size(), 0.0), j(v2.size(), 0.0);
-      for (std::size_t k = 1; k + 1 < v2.size(); ++k) a[k] = (v2[k + 1] - v2[k - 1]) / (2 * h);
-      for (std::size_t k = 1; k + 1 < a.size(); ++k) j[k] = (a[k + 1] - a[k - 1]) / (2 * h);
-      // Check every fine step against every limit.
-      // (kappa and dkappa/ds interpolated as interpolatePoint does, with a cursor since s[k] grows;
-      // the steering kinematics only where the cheap bounds over the steering range do not
-      // already clear the sample.)
-      ok = true;
-      const double v_dir = sg.dir > 0 ? lim.v_max : lim.v_reverse_max;
-      std::size_t cur = sg.b;
-      for (std::size_t k = 0; k < v2.size() && ok; ++k) {
-        if (std::abs(a[k]) > lim.a_max || std::abs(j[k]) > lim.j_max) ok = false;
-        const double sk = path[sg.b].s + s[k];
-        while (cur + 1 < sg.e && path[cur + 1].s <= sk) ++cur;
-        double kap = path[cur].kappa, dkds = path[cur].dkappa_ds;
-        if (sg.e > sg.b) {
-          const FlatPoint &A = path[cur], &B = path[cur + 1];
-          const double ds = B.s - A.s, u = ds > 1e-12 ? std::clamp((sk - A.s) / ds, 0.0, 1.0) : 0.0;
-          kap = A.kappa + u * (B.kappa - A.kappa);
-          dkds = A.dkappa_ds + u * (B.dkappa_ds - A.dkappa_ds);
+        v[n - 1] = 0.0;
+        for (std::size_t k = n - 1; k-- > 0;) {
+          const double ds = path[sg.b + k + 1].s - path[sg.b + k].s;
+          v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * a_eff * ds));
         }
-        if (v2[k] * v2[k] * std::abs(kap) > lim.a_lat_max) ok = false;
-        if (v2[k] <= v_dir * ratio_floor && v2[k] * std::abs(dkds) <= lim.phi_rate_max * dk_floor) continue;
-        const double phi = model.phiFromKappa(kap);
-        if (v2[k] > v_dir * speedRatio(model, phi)) ok = false;
-        if (v2[k] * std::abs(dkds) > lim.phi_rate_max * model.flat(phi).dkappa) ok = false;
+        // Raw time law t(s); t_hold: the end of the hold, inside the interval [k_hold - 1, k_hold].
+        std::vector<double> t(n, 0.0);
+        std::size_t k_hold = 0;
+        double t_hold = 0.0;
+        for (std::size_t k = 1; k < n; ++k) {
+          const double s0 = sAt(k - 1), s1 = sAt(k), ds = s1 - s0;
+          if (vs > 0.0 && s0 < hold_m && s1 > hold_m) {
+            t_hold = t[k - 1] + (hold_m - s0) / std::max(v[k - 1], 1e-6);
+            k_hold = k;
+            t[k] = t_hold + 2.0 * (s1 - hold_m) / std::max(v[k] + v[k - 1], 1e-6);
+          } else {
+            t[k] = t[k - 1] + (ds > 0 ? 2.0 * ds / std::max(v[k] + v[k - 1], 1e-6) : 0.0);
+          }
+        }
+        // Fine grid with zero padding of m samples each side (a moving start: v[0] before the start, and
+        // the samples before it are dropped after the filter), speed sampled from v(t).
+        const int pad = m;
+        const int nt = static_cast<int>(std::ceil(t[n - 1] / h)) + 1 + 2 * pad;
+        std::vector<double> vr(static_cast<std::size_t>(nt), 0.0);
+        std::size_t idx = 0;
+        for (int k = 0; k < nt; ++k) {
+          const double tk = (k - pad) * h;
+          if (tk <= 0.0) {
+            vr[static_cast<std::size_t>(k)] = v[0];
+            continue;
+          }
+          if (tk >= t[n - 1]) continue;
+          while (idx + 1 < n && t[idx + 1] < tk) ++idx;
+          double t_lo = t[idx];
+          if (k_hold > 0 && idx + 1 == k_hold) {
+            if (tk <= t_hold) {
+              vr[static_cast<std::size_t>(k)] = v[idx];
+              continue;
+            }
+            t_lo = t_hold;
+          }
+          const double dtk = t[idx + 1] - t_lo;
+          const double u = dtk > 0 ? (tk - t_lo) / dtk : 0.0;
+          vr[static_cast<std::size_t>(k)] = v[idx] + u * (v[idx + 1] - v[idx]);
+        }
+        std::vector<double> v2 = boxFilter(boxFilter(vr, m), m);
+        if (v[0] > 0.0) v2.erase(v2.begin(), v2.begin() + pad);
+        // Distance: trapezoid, rescaled to end exactly at S.
+        std::vector<double> s(v2.size(), 0.0);
+        for (std::size_t k = 1; k < v2.size(); ++k) s[k] = s[k - 1] + 0.5 * h * (v2[k] + v2[k - 1]);
+        const double sc = s.back() > 1e-12 ? S / s.back() : 1.0;
+        for (std::size_t k = 0; k < v2.size(); ++k) { s[k] *= sc; v2[k] *= sc; }
+        std::vector<double> a(v2.size(), 0.0), j(v2.size(), 0.0);
+        for (std::size_t k = 1; k + 1 < v2.size(); ++k) a[k] = (v2[k + 1] - v2[k - 1]) / (2 * h);
+        for (std::size_t k = 1; k + 1 < a.size(); ++k) j[k] = (a[k + 1] - a[k - 1]) / (2 * h);
+        // Check every fine step against every limit.
+        // (kappa and dkappa/ds interpolated as interpolatePoint does, with a cursor since s[k] grows;
+        // the steering kinematics only where the cheap bounds over the steering range do not
+        // already clear the sample.)
+        ok = true;
+        const double v_dir = sg.dir > 0 ? lim.v_max : lim.v_reverse_max;
+        std::size_t cur = sg.b;
+        for (std::size_t k = 0; k < v2.size() && ok; ++k) {
+          if (std::abs(a[k]) > lim.a_max || std::abs(j[k]) > lim.j_max) ok = false;
+          const double sk = path[sg.b].s + s[k];
+          while (cur + 1 < sg.e && path[cur + 1].s <= sk) ++cur;
+          double kap = path[cur].kappa, dkds = path[cur].dkappa_ds;
+          if (sg.e > sg.b) {
+            const FlatPoint &A = path[cur], &B = path[cur + 1];
+            const double ds = B.s - A.s, u = ds > 1e-12 ? std::clamp((sk - A.s) / ds, 0.0, 1.0) : 0.0;
+            kap = A.kappa + u * (B.kappa - A.kappa);
+            dkds = A.dkappa_ds + u * (B.dkappa_ds - A.dkappa_ds);
+          }
+          if (v2[k] * v2[k] * std::abs(kap) > lim.a_lat_max) ok = false;
+          if (v2[k] <= v_dir * ratio_floor && v2[k] * std::abs(dkds) <= lim.phi_rate_max * dk_floor) continue;
+          const double phi = model.phiFromKappa(kap);
+          if (v2[k] > v_dir * speedRatio(model, phi)) ok = false;
+          if (v2[k] * std::abs(dkds) > lim.phi_rate_max * model.flat(phi).dkappa) ok = false;
+        }
+        sg.s = std::move(s);
+        sg.v = std::move(v2);
+        sg.a = std::move(a);
+        sg.j = std::move(j);
+        sg.duration = h * static_cast<double>(sg.v.size() - 1);
       }
-      sg.s = std::move(s);
-      sg.v = std::move(v2);
-      sg.a = std::move(a);
-      sg.j = std::move(j);
-      sg.duration = h * static_cast<double>(sg.v.size() - 1);
     }
     if (!ok) return makeError(ErrorCode::kInternal, "speed profile: limits not met after scaling down",
                               "segment " + std::to_string(sg.b) + ".." + std::to_string(sg.e));

@@ -87,3 +87,27 @@ TEST(SpeedProfile, AMovingStartFasterThanTheLegAllowsIsCapped) {
 
 }  // namespace
 }  // namespace bisnav
+
+namespace bisnav {
+namespace {
+
+TEST(SpeedProfile, SlowAndShortMovingStarts) {
+  // A nearly stopped car (blocked: 0.5 mm/s) and short legs: the hold's end falls between two path
+  // samples; the profile still starts at v0 and keeps the limits (an earlier version failed every such
+  // replan with "limits not met", citr_back seed 10).
+  const auto m = cycab();
+  const VehicleLimits& l = m->params().limits;
+  for (double v0 : {0.0005, 0.003, 0.05, 0.3}) {
+    for (double len : {0.3, 1.0, 4.0, 20.0}) {
+      auto tr = timeParameterise(straight(len), *m, speedLimitsFrom(l), 0.05, v0);
+      ASSERT_TRUE(tr.ok()) << v0 << " " << len;
+      if (v0 * v0 / (2.0 * l.a_max) + v0 * 2.2 * l.a_max / l.j_max < 0.5 * len) {
+        EXPECT_NEAR(tr.value().samples.front().state.v, v0, 0.02 * v0 + 1e-6) << v0 << " " << len;
+      }
+      expectWithinLimits(tr.value(), l);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bisnav
