@@ -127,20 +127,18 @@ Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const Ve
     const double S = path[sg.e].s - path[sg.b].s;
     bool ok = false;
     double scale = 0.97;
-    // A moving start that cannot be met within the limits (e.g. a leg too short to keep v0 for w) is
-    // parameterised again from rest: a replan never fails because the car was moving.
-    for (int pass = 0; pass < 2 && !ok; ++pass) {
-      if (pass == 1) {
-        if (!(v0 > 0.0)) break;
-        v0 = 0.0;
-        scale = 0.97;
-      }
-      for (int attempt = 0; attempt < 12 && !ok; ++attempt, scale *= 0.8) {
+    // A moving start that cannot be met within the limits at this scale (e.g. a leg too short, or too
+    // curved, to keep v0 for w) is parameterised again from rest at the same scale before the scale is
+    // lowered: a replan never fails, nor crawls, because the car was moving (exec_blocked_lane seed 1:
+    // scaling the whole leg down for the start's sake gave a 0.2 m/s plan).
+    double v0_try = v0;
+    for (int attempt = 0; attempt < 24 && !ok; ++attempt) {
+      {
         // Forward-backward pass on v(s), v = 0 at both ends; a moving start holds vs over hold_m = vs w
         // (raw time w), the hold's end inserted exactly (it may fall between two path samples).
         std::vector<double> v(n);
         const double a_eff = 0.95 * lim.a_max;
-        const double vs = std::min(v0, scale * vlim[0]), hold_m = vs * w;
+        const double vs = std::min(v0_try, scale * vlim[0]), hold_m = vs * w;
         auto sAt = [&](std::size_t k) { return path[sg.b + k].s - path[sg.b].s; };
         v[0] = vs;
         for (std::size_t k = 1; k < n; ++k) {
@@ -205,6 +203,7 @@ Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const Ve
         for (std::size_t k = 0; k < v2.size(); ++k) { s[k] *= sc; v2[k] *= sc; }
         std::vector<double> a(v2.size(), 0.0), j(v2.size(), 0.0);
         for (std::size_t k = 1; k + 1 < v2.size(); ++k) a[k] = (v2[k + 1] - v2[k - 1]) / (2 * h);
+        if (v[0] > 0.0 && v2.size() > 1) a[0] = (v2[1] - v2[0]) / h;  // a moving start: its own slope, not 0
         for (std::size_t k = 1; k + 1 < a.size(); ++k) j[k] = (a[k + 1] - a[k - 1]) / (2 * h);
         // Check every fine step against every limit.
         // (kappa and dkappa/ds interpolated as interpolatePoint does, with a cursor since s[k] grows;
@@ -235,6 +234,14 @@ Result<Trajectory> timeParameterise(const std::vector<FlatPoint>& path, const Ve
         sg.a = std::move(a);
         sg.j = std::move(j);
         sg.duration = h * static_cast<double>(sg.v.size() - 1);
+      }
+      if (ok) break;
+      if (v0_try > 0.0) {
+        v0_try = 0.0;  // the same scale from rest
+      } else {
+        scale *= 0.8;
+        v0_try = v0;
+        if (scale < 0.97 * std::pow(0.8, 11.5)) break;  // 12 scales, as before
       }
     }
     if (!ok) return makeError(ErrorCode::kInternal, "speed profile: limits not met after scaling down",
