@@ -194,8 +194,10 @@ void AppImpl::runReplan(const ReplanRequest& request) {
     ReplanPolicy policy;
     policy.people_margin_m = cfg_.replan_people_margin_m;
     policy.max_reverse_m = cfg_.replan_max_reverse_m;
+    const TickTelemetry now_tel = runner->latestTelemetry();
+    policy.forward_first = now_tel.out_of_view_near > 0;  // the runner's reverse gate holds reverse now
     const ReplanOutcome out = planReplan(model_, *grid_, **field, recent_scans_.snapshot(), req, plannerOptions(), policy,
-                                         runner->latestTelemetry().remembered_tracks);
+                                         now_tel.remembered_tracks);
     for (std::size_t k = 0; k + 1 < out.attempts.size(); ++k) {
       const ReplanAttempt& a = out.attempts[k];
       spdlog::info("replan {}: {} with people kept at {:.2f} m, safety margin {:.2f} m{}: {}", r.sequence,

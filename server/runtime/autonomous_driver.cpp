@@ -194,6 +194,10 @@ class AutonomousDriver final : public ScenarioDriver {
       line["tracks"] = t.moving_tracks;
       line["rear_clear"] = t.rear_clear_m >= 1e8 ? nlohmann::json(nullptr) : nlohmann::json(r4(t.rear_clear_m));
       line["remembered"] = t.remembered_tracks;
+      line["gov"] = t.governor_cap >= 1e8 ? nlohmann::json(nullptr) : nlohmann::json(r4(t.governor_cap));
+      line["creep"] = t.creep;
+      if (t.creep_free_m >= 0.0) line["creep_free"] = r4(t.creep_free_m);
+      line["out_of_view"] = t.out_of_view_near;
       line["tick_us"] = std::round(t.tick_us);
       if (t.trajectory_id != 0 && t.trajectory_id != logged_trajectory_) {
         // The whole plan once per trajectory (t, y, dy, ddy, dddy, v, phi, kappa, dir), for analysis.
@@ -368,15 +372,18 @@ class AutonomousDriver final : public ScenarioDriver {
     policy.people_margin_m = cfg_.people_margin_m;
     policy.max_reverse_m = cfg_.max_reverse_m;
     const int remembered = runner_ ? runner_->latestTelemetry().remembered_tracks : 0;
+    policy.forward_first = runner_ && runner_->latestTelemetry().out_of_view_near > 0;
     const ReplanOutcome out = planReplan(model_, map_.obstacles, *field_, recent_scans_.snapshot(), pr, plannerOptions(),
                                          policy, remembered);
     const PlanResult& r = out.result;
     nlohmann::json attempts = nlohmann::json::array();
     for (const ReplanAttempt& a : out.attempts)
       attempts.push_back({{"people_margin_m", a.people_margin_m}, {"safety_margin_m", a.safety_margin_m},
-                          {"forward_only", a.forward_only}, {"status", std::string(planStatusName(a.status))}});
+                          {"forward_only", a.forward_only}, {"stored_only", a.stored_only},
+                          {"status", std::string(planStatusName(a.status))}});
     nlohmann::json info = {{"t", req.t}, {"reason", std::string(replanReasonName(req.reason))},
                            {"reverse_m", out.reverse_m}, {"forward_only", out.forward_only},
+                           {"forward_first", policy.forward_first}, {"stored_only", out.stored_only},
                            {"people_margin_m", out.people_margin_m}, {"attempts", std::move(attempts)},
                            {"status", std::string(planStatusName(r.status))}, {"length_m", r.length_m},
                            {"message", r.message}, {"from", {req.from.x, req.from.y, req.from.theta}}};

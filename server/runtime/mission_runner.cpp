@@ -24,6 +24,10 @@ double threadCpuNow() {
 
 // The avoidance grid spans the vehicle's command range with the verified resolution (tech-notes §3:
 // 0.0125 m/s, 0.005 rad).
+// The creep's swept check needs the returns within its reach only (footprint + stopping distance).
+constexpr int kNearCapacity = 1024;
+constexpr float kNearRange = 3.0f;  // m from the laser
+
 AvoidanceOptions avoidanceFor(AvoidanceOptions o, const CommandLimitTable& t, const SectorOptions& s) {
   o.sectors = s.sectors;
   o.fov_min = s.fov_min;
@@ -89,6 +93,13 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
                 }(),
                 blind_.rearX(), blind_.halfWidth()),
       seen_free_(options.seen_free),
+      creep_(options.creep, blind_.rearX(),
+             [&] {
+               double x = 0.0;
+               for (const Vec2& c : model_->params().footprint) x = std::max(x, c.x());
+               return x;
+             }(),
+             blind_.halfWidth()),
       monitor_(options.replan),
       limiter_(options.limits),
       grid_(avoidance_.makeDisplayGrid()) {
@@ -104,6 +115,8 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
   sectors_relieved_ = sectors_;
   unmapped_scan_.ranges.reserve(4096);  // the scan copy for the tracker (static relief): no allocation per tick
   unmapped_scan_.intensities.reserve(4096);
+  near_map_.resize(static_cast<std::size_t>(kNearCapacity));  // the creep's scan points: fixed capacity
+  near_vehicle_.resize(static_cast<std::size_t>(kNearCapacity));
   want_distribution_.store(opt_.publish_distribution);
 }
 
@@ -191,6 +204,11 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     blind_.forgetSeenFree(*scan, pose, scan->vehicle_from_laser, now);
     seen_free_.observe(*scan, pose, scan->vehicle_from_laser);
     vehicle_from_laser_ = scan->vehicle_from_laser;
+    // The returns near the car (every return: people, parked cars) for the creep's swept check, kept in
+    // the map frame so that later ticks see them where they were.
+    near_count_ = 0;
+    for (std::size_t i = 0; i < scan->size() && near_count_ < kNearCapacity; ++i)
+      if (scan->valid(i) && scan->ranges[i] < kNearRange) near_map_[static_cast<std::size_t>(near_count_++)] = pose * scan->pointInVehicle(i);
   }
   // The avoidance input is chosen after the selector (step 6): relieved sectors only while the car is on
   // its plan (flat mode), the raw ones once it has left it (TTB / frozen: dodging, or off the path the
@@ -253,6 +271,10 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   }
   // 7. Avoidance (sequential fusion: the law's command is the desired command).
   Command avoided = desired;
+  tel_.out_of_view_near =
+      blind_.rememberedOutOfViewWithin(pose, seen_free_.options().people_radius, now, seen_free_.options().out_of_view_s);
+  tel_.creep = false;
+  tel_.creep_free_m = -1.0;
   if (opt_.use_avoidance) {
     const AvoidanceResult r = avoidance_.fuse(desired.v, desired.phi, sectors_.view());
     avoided = {r.v, r.phi};
@@ -269,8 +291,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     // it). Where nobody was seen lately, or everyone near is tracked in front now, reversing is not gated
     // (the remembered-track and static rear checks above hold): people standing in front of a car whose
     // replan backs away from them must not trap it (the e2e "arrive" step stood 45 s).
-    if (avoided.v < 0.0 && blind_.rememberedOutOfViewWithin(pose, seen_free_.options().people_radius, now,
-                                                            seen_free_.options().out_of_view_s) > 0) {
+    if (avoided.v < 0.0 && tel_.out_of_view_near > 0) {
       const double depth = seen_free_.rearSeenFreeDepth(pose, blind_.rearX(), blind_.halfWidth(), now);
       avoided.v = blind_.limitReverse(avoided.v, depth, 0.0);
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, depth);
@@ -289,6 +310,38 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     const bool only_mapped_near = static_map_ && sel.mode == ControlMode::kFlat && unmapped_near_m_ > opt_.stop_band_unmapped_m;
     if (!only_mapped_near && std::fabs(avoided.v) < opt_.avoidance_stop_speed && std::fabs(avoided.v) < 0.5 * std::fabs(desired.v))
       avoided.v = 0.0;
+    // Crowd creep (crowd_creep.hpp): forward, among people, the footprint's sweep over the stopping
+    // distance + margin free of returns for the measured and the chosen steering, the governor agreeing.
+    const double u_creep = std::min(creep_.options().speed, desired.v);
+    bool blinded = false;
+    for (int k = 0; k < sectors_raw_.count; ++k) blinded = blinded || sectors_raw_.d[static_cast<std::size_t>(k)] <= 0.0;
+    if (creep_.options().enabled && !blinded && desired.v > opt_.avoidance_stop_speed && avoided.v >= 0.0 &&
+        avoided.v < u_creep && creep_.peopleNear(blind_, pose, now) > 0) {
+      const Pose2 vehicle_from_map = pose.inverse();
+      for (int i = 0; i < near_count_; ++i)
+        near_vehicle_[static_cast<std::size_t>(i)] = vehicle_from_map * near_map_[static_cast<std::size_t>(i)];
+      const double need = governor_.stoppingDistance(u_creep) + creep_.options().margin;
+      auto sweep = [&](double phi) {
+        const bool straight = std::fabs(phi) < 1e-3;
+        return creep_.sweptFree(near_vehicle_, near_count_, straight, straight ? Vec2::Zero() : model_->icr(phi), need);
+      };
+      const double free_now = sweep(est.phi);
+      // The avoidance's steering first (it dodges what the sectors see), else the plan's.
+      double phi = avoided.phi, free = std::min(free_now, sweep(avoided.phi));
+      if (free < need - 1e-9) {
+        phi = desired.phi;
+        free = std::min(free_now, sweep(desired.phi));
+      }
+      tel_.creep_free_m = free;
+      if (free >= need - 1e-9) {
+        const GovernorResult gc = governor_.limit(u_creep, blind_, pose, now);
+        if (gc.v >= opt_.avoidance_stop_speed) {
+          avoided = {gc.v, phi};
+          tel_.creep = true;
+          tel_.governor_cap = gc.limited ? gc.cap : 1e9;
+        }
+      }
+    }
     if (want_distribution_.load(std::memory_order_relaxed)) {
       avoidance_.fusedGrid(grid_);
       tel_.has_distribution = true;

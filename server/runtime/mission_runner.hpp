@@ -20,7 +20,9 @@
 // Reversing (the laser looks forward only): the avoided speed is capped by the blind-zone guard
 // (blind_zone_guard.hpp) from the tracks seen before they left the laser's field. Either way the
 // pedestrian governor (pedestrian_governor.hpp) then caps |V| so the car can stop before a tracked or
-// remembered pedestrian can reach its leading face (then the stop band).
+// remembered pedestrian can reach its leading face (then the stop band). Among people, a forward speed
+// the avoidance scaled below the creep speed is raised to it when the swept footprint is free and the
+// governor allows it (crowd_creep.hpp).
 // Memory: every buffer is allocated in the constructor and start(); tick() does NOT allocate (checked
 // by tests/unit/control/mission_runner_alloc_test.cpp with a counting global operator new) as long as
 // the Localiser does not (OdometryLocaliser does not; a SLAM localiser allocates per scan - see
@@ -32,9 +34,11 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include "navigation/avoidance/bayesian_avoidance.hpp"
 #include "navigation/avoidance/blind_zone_guard.hpp"
+#include "navigation/avoidance/crowd_creep.hpp"
 #include "navigation/avoidance/pedestrian_governor.hpp"
 #include "navigation/avoidance/seen_free_memory.hpp"
 #include "navigation/avoidance/static_relief.hpp"
@@ -97,6 +101,7 @@ struct MissionRunnerOptions {
   BlindZoneOptions blind_zone;         // reverse speed cap from remembered tracks (blind_zone_guard.hpp)
   SeenFreeOptions seen_free;           // reverse only into space the laser saw free recently (seen_free_memory.hpp)
   PedestrianGovernorOptions governor;  // |V| so the car can stop before any tracked pedestrian reaches it (pedestrian_governor.hpp)
+  CreepOptions creep;                  // forward creep among people when the avoidance asks for less (crowd_creep.hpp)
   SelectorOptions selector;
   FlatLawOptions flat_law = [] {
     FlatLawOptions o;
@@ -145,6 +150,9 @@ struct TickTelemetry {
   double rear_clear_m = 1e9;              // blind-zone guard: free distance behind the rear bumper (also the seen-free depth when reversing)
   int remembered_tracks = 0;
   double governor_cap = 1e9;              // m/s, |V| the pedestrian governor allowed (1e9 = not limiting)
+  bool creep = false;                     // the crowd creep set the speed this tick (crowd_creep.hpp)
+  double creep_free_m = -1.0;             // m, swept free length ahead checked for the creep (-1 = not checked)
+  int out_of_view_near = 0;               // remembered pedestrians near the car out of the laser's view (reverse gate)
   bool has_distribution = false;
   int dist_v = 0, dist_phi = 0;
   std::array<float, kMaxGrid> distribution{};
@@ -204,6 +212,7 @@ class MissionRunner {
   BlindZoneGuard blind_;
   PedestrianGovernor governor_;
   SeenFreeMemory seen_free_;
+  CrowdCreep creep_;
   ReplanMonitor monitor_;
   CommandLimiter limiter_;
   DistributionGrid grid_;
@@ -219,6 +228,9 @@ class MissionRunner {
   StaticReliefStats relief_stats_;
   double unmapped_near_m_ = 0.0;       // m, nearest unexplained return of the last scan (0 = none known yet / blinded)
   LaserScan unmapped_scan_;           // the scan without the returns the static map explains (tracker input)
+  std::vector<Vec2> near_map_;        // returns of the last scan near the car, map frame (creep), capacity fixed
+  std::vector<Vec2> near_vehicle_;    // the same in the current R frame, recomputed per tick
+  int near_count_ = 0;
   SectorDistances sectors_;
   SectorDistances sectors_raw_;
   SectorDistances sectors_relieved_;

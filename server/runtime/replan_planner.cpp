@@ -24,34 +24,66 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   const std::vector<Pose2> keep_clear{Pose2{request.start.x, request.start.y, request.start.theta}, request.goal};
   const auto attempt = [&](const std::shared_ptr<const DistanceField>& field, const PlannerOptions& po, double margin) {
     PlanResult r = Planner(model, field, po).plan(request);
-    out.attempts.push_back({margin, po.safety_margin_m, !po.allow_reverse, r.status, r.message});
+    out.attempts.push_back({margin, po.safety_margin_m, !po.allow_reverse, r.status, r.message, margin < 0.0});
     return r;
   };
   std::shared_ptr<const DistanceField> field;
   const double full = std::max(0.0, policy.people_margin_m);
   std::vector<double> margins{full};
   if (full > 0.0) margins.insert(margins.end(), {0.5 * full, 0.0});
-  for (const double margin : margins) {
-    RecentObstacleOptions ro = policy.obstacles;
-    ro.live_margin_m = margin;
-    field = std::make_shared<const DistanceField>(
-        buildDistanceField(withRecentObstacles(stored, scans, box, keep_clear, ro, &stored_field)));
-    out.result = attempt(field, options, margin);
-    out.people_margin_m = margin;
-    if (out.result.status == PlanStatus::kInvalidStart && margin <= 0.0 && options.safety_margin_m > 0.0) {
-      PlannerOptions no_margin = options;
-      no_margin.safety_margin_m = 0.0;
-      out.result = attempt(field, no_margin, margin);
+  // The people-margin sequence (and the no-safety-margin retry of an invalid start) with `base`.
+  const auto search = [&](const PlannerOptions& base) {
+    for (const double margin : margins) {
+      RecentObstacleOptions ro = policy.obstacles;
+      ro.live_margin_m = margin;
+      field = std::make_shared<const DistanceField>(
+          buildDistanceField(withRecentObstacles(stored, scans, box, keep_clear, ro, &stored_field)));
+      out.result = attempt(field, base, margin);
+      out.people_margin_m = margin;
+      if (out.result.status == PlanStatus::kInvalidStart && margin <= 0.0 && base.safety_margin_m > 0.0) {
+        PlannerOptions no_margin = base;
+        no_margin.safety_margin_m = 0.0;
+        out.result = attempt(field, no_margin, margin);
+      }
+      if (out.result.status == PlanStatus::kExact || out.result.status == PlanStatus::kCancelled) break;
     }
-    if (out.result.status == PlanStatus::kExact || out.result.status == PlanStatus::kCancelled) break;
+  };
+  const bool tried_forward = policy.forward_first && options.allow_reverse;
+  if (tried_forward) {
+    PlannerOptions fo = options;
+    fo.allow_reverse = false;
+    search(fo);
+    if (out.result.status == PlanStatus::kExact || out.result.status == PlanStatus::kCancelled) {
+      out.forward_only = out.result.status == PlanStatus::kExact;
+      return out;
+    }
+    // No forward plan around the people of the recent scans (in a dense crowd the overlay fills the lane
+    // ahead: students001 seed 1, every forward attempt NO_PATH / INVALID_START): forward-only on the
+    // stored map alone. The people move; the avoidance, the governor and the creep handle them on the way,
+    // while a plan that starts in reverse could not move at all under the gate.
+    const auto stored_only = std::make_shared<const DistanceField>(stored_field);
+    out.result = attempt(stored_only, fo, -1.0);
+    if (out.result.status == PlanStatus::kInvalidStart && fo.safety_margin_m > 0.0) {
+      PlannerOptions no_margin = fo;
+      no_margin.safety_margin_m = 0.0;
+      out.result = attempt(stored_only, no_margin, -1.0);
+    }
+    if (out.result.status == PlanStatus::kExact || out.result.status == PlanStatus::kCancelled) {
+      out.forward_only = out.stored_only = out.result.status == PlanStatus::kExact;
+      out.people_margin_m = 0.0;
+      return out;
+    }
   }
+  search(options);
   if (out.result.status != PlanStatus::kExact) return out;
   out.reverse_m = reverseLength(out.result.trajectory);
   if (out.reverse_m <= policy.max_reverse_m) return out;
   PlannerOptions fo = options;
   fo.safety_margin_m = out.attempts.back().safety_margin_m;
   fo.allow_reverse = false;
-  PlanResult f = attempt(field, fo, out.people_margin_m);
+  PlanResult f;  // the forward-only search above found none: do not repeat it
+  f.status = PlanStatus::kNoPath;
+  if (!tried_forward) f = attempt(field, fo, out.people_margin_m);
   if (f.status == PlanStatus::kExact) {
     out.result = std::move(f);
     out.forward_only = true;

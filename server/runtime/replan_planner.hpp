@@ -13,6 +13,7 @@
 //     is kept only if nobody is remembered around the car (remembered_tracks == 0, the blind-zone
 //     guard, whose static rear check still caps the reverse speed), else the replan fails with
 //     "rejected" (the car holds its place, the monitor asks again after its cooldown).
+//     With forward_first, forward-only plans are searched first (below).
 //     (students001 seed 6: a 54.8 m all-reverse replan through the crowd, 18 rear contacts;
 //     exec_static seed 1: stuck facing a parked row through 50 rejected replans without the
 //     remembered_tracks exception.)
@@ -32,6 +33,14 @@ struct ReplanPolicy {
   RecentObstacleOptions obstacles;   // live_margin_m is set per attempt from people_margin_m
   double people_margin_m = 1.0;      // first attempt; then half, then 0
   double max_reverse_m = 10.0;       // longer reverse driving is planned again forward-only
+  // The runner's reverse gate holds any reverse motion now (TickTelemetry::out_of_view_near > 0: someone
+  // remembered near the car is out of the laser's view, the space behind was not seen free): plans are
+  // searched forward-only first (the people-margin sequence, then the stored map alone: the people of the
+  // recent scans move, the runner's avoidance / governor / creep handle them), the usual policy only when
+  // there is no forward plan even on the stored map (e.g. the car's nose at a parked car).
+  // A plan that starts in reverse would stand still under the gate until "blocked" fires again
+  // (students001 / aggressive seed 1: 47-61 s of 240 s stood with a reverse command the gate zeroed).
+  bool forward_first = false;
 };
 
 struct ReplanAttempt {
@@ -40,6 +49,7 @@ struct ReplanAttempt {
   bool forward_only = false;
   PlanStatus status = PlanStatus::kNoPath;
   std::string message;
+  bool stored_only = false;         // planned on the stored map alone (no recent-scan obstacles; forward_first)
 };
 
 struct ReplanOutcome {
@@ -48,6 +58,7 @@ struct ReplanOutcome {
   double reverse_m = 0.0;          // reverse driving of the first exact plan found (m)
   bool forward_only = false;       // result is the forward-only re-plan
   bool rejected_reverse = false;   // an exact plan existed but reversed too far among remembered people
+  bool stored_only = false;        // result is the forward_first plan on the stored map alone
   std::vector<ReplanAttempt> attempts;  // in order
 };
 

@@ -4,3 +4,4 @@ bisnav_add_test(avoidance_static_relief_test SOURCES static_relief_test.cpp LIBS
 bisnav_add_test(avoidance_blind_zone_guard_test SOURCES blind_zone_guard_test.cpp LIBS bisnav_avoidance)
 bisnav_add_test(avoidance_pedestrian_governor_test SOURCES pedestrian_governor_test.cpp LIBS bisnav_avoidance)
 bisnav_add_test(avoidance_seen_free_memory_test SOURCES seen_free_memory_test.cpp LIBS bisnav_avoidance)
+bisnav_add_test(avoidance_crowd_creep_test SOURCES crowd_creep_test.cpp LIBS bisnav_avoidance)

@@ -45,6 +45,7 @@ struct Rig {
   LaserScan scan;
   Vec2 obstacle = Vec2(1e6, 1e6);
   double wall_x = 1e6;  // a wall across the lane at x = wall_x (map frame)
+  double side_y = 1e6;  // walls along the lane at y = +-side_y (map frame)
 
   Rig() {
     scan.angle_min = -M_PI / 2;
@@ -70,6 +71,11 @@ struct Rig {
       const double ca = std::cos(map_from_laser.theta + a);
       if (ca > 1e-6) {
         const double r = (wall_x - map_from_laser.x) / ca;
+        if (r > 0 && r < 50 && !(scan.ranges[i] < r)) scan.ranges[i] = static_cast<float>(r);
+      }
+      const double sa = std::sin(map_from_laser.theta + a);
+      if (std::fabs(sa) > 1e-6) {
+        const double r = ((sa > 0 ? side_y : -side_y) - map_from_laser.y) / sa;
         if (r > 0 && r < 50 && !(scan.ranges[i] < r)) scan.ranges[i] = static_cast<float>(r);
       }
     }
@@ -204,6 +210,53 @@ TEST(MissionRunner, StopsBeforeAnObstacleAndRequestsAReplanWithoutBlocking) {
   EXPECT_FALSE(runner.replanPending());
   EXPECT_EQ(runner.lastTelemetry().trajectory_id, 8u);
   EXPECT_LE(max_j, runner.options().limits.j_brake_max + 1e-6);
+}
+
+// A pedestrian walking slowly ahead of the car in a lane too narrow to pass him (unmapped walls 0.6 m
+// beside the car, as a crowd's people beside it): the §3 avoidance alone scales V_d by sig(D) of every
+// near sector below the stop band and the car stands still behind him (the dense-crowd deadlock: with
+// the walls 1.4 m away it follows him without the creep); with the crowd creep (crowd_creep.hpp) it
+// follows him at the creep speed, held off by the pedestrian governor / the swept footprint.
+struct FollowResult {
+  double travelled = 0.0, min_gap = 1e9;
+  bool crept = false;
+};
+FollowResult followAWalker(bool creep, double walk_speed, double side_y) {
+  Rig rig;
+  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.0), 0.0, 0.0, 0.0);
+  rig.side_y = side_y;
+  const double dt = 0.05;
+  auto opt = optionsTo(40.0);
+  opt.creep.enabled = creep;
+  MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock);
+  runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 40.0, 1.5)));
+  FollowResult r;
+  const double x0 = rig.truth.x;
+  for (int n = 0; n < 600; ++n) {
+    const double t = n * dt;
+    rig.obstacle = Vec2(4.5 + walk_speed * t, 0.0);  // disc of radius 0.3 m
+    rig.clock.set(t);
+    rig.sense(t);
+    const Command c = runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan);
+    rig.act(c, dt);
+    r.crept = r.crept || runner.lastTelemetry().creep;
+    const Vec2 p = rig.truth.pose().inverse() * rig.obstacle;  // R frame
+    const double dx = std::max({0.0, p.x() - 1.55, -0.35 - p.x()}), dy = std::max(0.0, std::fabs(p.y()) - 0.6);
+    r.min_gap = std::min(r.min_gap, std::hypot(dx, dy) - 0.3);
+  }
+  r.travelled = rig.truth.x - x0;
+  return r;
+}
+
+TEST(MissionRunner, FollowsASlowPedestrianItCannotPassInsteadOfStandingBehindHim) {
+  const FollowResult without = followAWalker(false, 0.25, 1.2);
+  const FollowResult with = followAWalker(true, 0.25, 1.2);
+  std::printf("without: travelled %.2f m, min gap %.2f m; with creep: travelled %.2f m, min gap %.2f m\n",
+              without.travelled, without.min_gap, with.travelled, with.min_gap);
+  EXPECT_FALSE(without.crept);
+  EXPECT_TRUE(with.crept);
+  EXPECT_GT(with.travelled, without.travelled + 2.0);
+  EXPECT_GT(with.min_gap, 0.3);
 }
 
 TEST(MissionRunner, NoHeapAllocationInTheTickAfterStartUp) {

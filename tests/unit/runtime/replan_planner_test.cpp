@@ -123,5 +123,91 @@ TEST(ReplanPlanner, AForwardAlternativeReplacesALongReverse) {
   EXPECT_DOUBLE_EQ(reverseLength(out.result.trajectory), 0.0);
 }
 
+TEST(ReplanPlanner, ForwardFirstPlansForwardWhileTheReverseGateHolds) {
+  // Open ground, goal 4 m straight behind the car facing the same way: the plan of least cost backs up
+  // 4 m (within max_reverse_m, so kept); while the runner's reverse gate holds reverse (people near out
+  // of the laser's view) that plan could not move, and forward_first takes the forward loop instead.
+  const auto model = cycab();
+  OccupancyGrid stored = grid(60.0, 30.0, 0.1, OccupancyGrid::kFree);
+  const DistanceField field = buildDistanceField(stored);
+  PlanRequest req;
+  req.start = VehicleState{40.0, 15.0, 0.0, 0.0, 0.0};
+  req.goal = Pose2{36.0, 15.0, 0.0};
+  ReplanPolicy policy;
+  const ReplanOutcome usual = planReplan(model, stored, field, {}, req, options(), policy, 3);
+  ASSERT_EQ(usual.result.status, PlanStatus::kExact) << usual.result.message;
+  EXPECT_GT(reverseLength(usual.result.trajectory), 1.0);
+  EXPECT_FALSE(usual.forward_only);
+  policy.forward_first = true;
+  const ReplanOutcome fwd = planReplan(model, stored, field, {}, req, options(), policy, 3);
+  ASSERT_EQ(fwd.result.status, PlanStatus::kExact) << fwd.result.message;
+  EXPECT_TRUE(fwd.forward_only);
+  EXPECT_DOUBLE_EQ(reverseLength(fwd.result.trajectory), 0.0);
+  ASSERT_FALSE(fwd.attempts.empty());
+  EXPECT_TRUE(fwd.attempts.front().forward_only);
+}
+
+TEST(ReplanPlanner, ForwardFirstFallsBackToTheUsualPolicyWhenNoForwardPlanExists) {
+  // The dead-end lane of the test above: no forward plan; forward_first then plans as before (the
+  // reverse kept within max_reverse_m), without repeating the forward-only search.
+  const auto model = cycab();
+  OccupancyGrid stored = grid(44.0, 16.0, 0.1, OccupancyGrid::kOccupied);
+  setBox(stored, 0.5, 0.5, 12.0, 15.5, OccupancyGrid::kFree);
+  setBox(stored, 12.0, 7.0, 40.0, 9.0, OccupancyGrid::kFree);
+  const DistanceField field = buildDistanceField(stored);
+  PlanRequest req;
+  req.start = VehicleState{30.05, 8.0, 0.0, 0.0, 0.0};
+  req.goal = Pose2{5.0, 8.0, M_PI};
+  ReplanPolicy policy;
+  policy.max_reverse_m = 1000.0;
+  policy.people_margin_m = 0.0;  // one attempt per search (no people here)
+  policy.forward_first = true;
+  const ReplanOutcome out = planReplan(model, stored, field, {}, req, options(), policy, 2);
+  ASSERT_EQ(out.result.status, PlanStatus::kExact) << out.result.message;
+  EXPECT_FALSE(out.forward_only);
+  EXPECT_GT(out.reverse_m, 10.0);
+  ASSERT_GE(out.attempts.size(), 2u);
+  EXPECT_TRUE(out.attempts.front().forward_only);
+  EXPECT_FALSE(out.attempts.back().forward_only);
+  int forward_attempts = 0;
+  for (const ReplanAttempt& a : out.attempts) forward_attempts += a.forward_only ? 1 : 0;
+  // One forward-only search with the recent scans, one on the stored map alone; not repeated after the
+  // reverse plan.
+  EXPECT_EQ(forward_attempts, 2);
+  EXPECT_TRUE(out.attempts[1].stored_only);
+  EXPECT_FALSE(out.stored_only);
+}
+
+TEST(ReplanPlanner, ForwardFirstPlansThroughMovingPeopleOnTheStoredMapWhenTheyFillTheWay) {
+  // A 3 m wide corridor; the recent scans show people standing across it 4 m ahead (the crowd's
+  // snapshot). With them as obstacles there is no plan at all; under the reverse gate (forward_first)
+  // the forward plan on the stored map alone is taken: the people move, the runner handles them.
+  const auto model = cycab();
+  OccupancyGrid stored = grid(44.0, 16.0, 0.1, OccupancyGrid::kOccupied);
+  setBox(stored, 0.5, 6.5, 43.5, 9.5, OccupancyGrid::kFree);
+  const DistanceField field = buildDistanceField(stored);
+  const Pose2 car{10.0, 8.0, 0.0};
+  auto s = std::make_shared<LaserScan>();
+  s->angle_min = -0.6;
+  s->angle_increment = 0.01;
+  for (double a = -0.6; a <= 0.6 + 1e-9; a += 0.01)
+    s->ranges.push_back(std::fabs(4.0 * std::tan(a)) < 1.45 ? static_cast<float>(4.0 / std::cos(a)) : std::nanf(""));
+  const std::vector<ScanAt> crowd{{s, car}, {s, car}};
+  PlanRequest req;
+  req.start = VehicleState{car.x, car.y, car.theta, 0.0, 0.0};
+  req.goal = Pose2{30.0, 8.0, 0.0};
+  ReplanPolicy policy;
+  const ReplanOutcome usual = planReplan(model, stored, field, crowd, req, options(), policy, 5);
+  EXPECT_NE(usual.result.status, PlanStatus::kExact);
+  policy.forward_first = true;
+  const ReplanOutcome fwd = planReplan(model, stored, field, crowd, req, options(), policy, 5);
+  ASSERT_EQ(fwd.result.status, PlanStatus::kExact) << fwd.result.message;
+  EXPECT_TRUE(fwd.forward_only);
+  EXPECT_TRUE(fwd.stored_only);
+  EXPECT_DOUBLE_EQ(reverseLength(fwd.result.trajectory), 0.0);
+  ASSERT_FALSE(fwd.attempts.empty());
+  EXPECT_TRUE(fwd.attempts.back().stored_only);
+}
+
 }  // namespace
 }  // namespace bisnav
