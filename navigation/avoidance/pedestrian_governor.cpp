@@ -14,14 +14,18 @@ PedestrianGovernor::PedestrianGovernor(const PedestrianGovernorOptions& options,
 }
 
 bool PedestrianGovernor::conflict(double u, double sign, const BlindZoneGuard& memory, const Pose2& vehicle_from_map,
-                                  double now, int* count) const {
+                                  double now, const GovernorTurn (&turns)[2], int* count) const {
   const double big_t = opt_.lag_s + u / opt_.decel;
   const double c = std::cos(vehicle_from_map.theta), s = std::sin(vehicle_from_map.theta);
   bool any = false;
   for (int i = 0; i < memory.remembered(); ++i) {
     const BlindZoneGuard::Entry& e = memory.entry(i);
     const double age = std::max(0.0, now - e.seen);
-    if (sign > 0.0 && age > opt_.forward_fresh_s) continue;
+    // The leading face: forward only fresh sightings (header); the sides: every sighting within the
+    // prediction horizon (a pedestrian beside the car is out of the laser's view).
+    const bool face = !(sign > 0.0 && age > opt_.forward_fresh_s);
+    const bool sides = age <= opt_.horizon_s && (turns[0].kappa != 0.0 || turns[1].kappa != 0.0);
+    if (!face && !sides) continue;
     const Vec2 p = vehicle_from_map * e.position;                                   // R frame
     const Vec2 w = opt_.use_velocity ? Vec2(c * e.velocity.x() - s * e.velocity.y(), s * e.velocity.x() + c * e.velocity.y())
                                      : Vec2::Zero();
@@ -33,7 +37,16 @@ bool PedestrianGovernor::conflict(double u, double sign, const BlindZoneGuard& m
       const double travel = u * std::min(t, opt_.lag_s) + u * tb - 0.5 * opt_.decel * tb * tb;
       const Vec2 q = p + w * std::min(age + t, opt_.horizon_s);
       const double rho = rho0 + 0.5 * opt_.accel * t * t;
-      if (std::fabs(q.y()) > half_width_ + opt_.lateral_margin + rho) continue;
+      // Sides: the disc reaches a side band of the car (moved by its travel) that closes on it.
+      const double x_rel = q.x() - sign * travel;
+      if (sides && std::fabs(q.y()) <= half_width_ + rho && x_rel >= rear_x_ - rho && x_rel <= front_x_ + rho) {
+        const double speed = t <= opt_.lag_s ? u : std::max(0.0, u - opt_.decel * tb);
+        if (sideClosing(x_rel, q.y(), speed, sign, turns) > opt_.side_closing_max) {
+          hit = true;
+          continue;
+        }
+      }
+      if (!face || std::fabs(q.y()) > half_width_ + opt_.lateral_margin + rho) continue;
       // Along the direction of motion: the face at x_lead, the zone [x_lead - depth, x_lead] (forward).
       const double ahead = sign > 0.0 ? q.x() - (front_x_ + travel) : (rear_x_ - travel) - q.x();
       hit = ahead <= rho && ahead >= -opt_.face_depth - rho;
@@ -47,8 +60,20 @@ bool PedestrianGovernor::conflict(double u, double sign, const BlindZoneGuard& m
   return any;
 }
 
+// Lateral speed (m/s) of the car's side nearest to (x_rel, y_rel) (R frame) towards that side, for the
+// front-wheel speed `speed` in direction `sign`: the larger of the two turns.
+double PedestrianGovernor::sideClosing(double x_rel, double y_rel, double speed, double sign,
+                                       const GovernorTurn (&turns)[2]) const {
+  const double xs = std::clamp(x_rel, rear_x_, front_x_);
+  const double side = y_rel >= 0.0 ? 1.0 : -1.0;
+  double worst = 0.0;
+  for (const GovernorTurn& tr : turns) worst = std::max(worst, side * sign * speed * tr.kappa * (xs - tr.icr_x));
+  return worst;
+}
+
 GovernorResult PedestrianGovernor::limit(double v, const BlindZoneGuard& memory, const Pose2& map_from_vehicle,
-                                         double now) const {
+                                         double now, const GovernorTurn& turn_a, const GovernorTurn& turn_b) const {
+  const GovernorTurn turns[2] = {turn_a, turn_b};
   GovernorResult r;
   r.v = v;
   r.cap = std::fabs(v);
@@ -57,15 +82,15 @@ GovernorResult PedestrianGovernor::limit(double v, const BlindZoneGuard& memory,
   const double sign = v > 0.0 ? 1.0 : -1.0;
   const double u_in = std::fabs(v);
   int n = 0;
-  if (!conflict(u_in, sign, memory, vehicle_from_map, now, &n)) return r;
+  if (!conflict(u_in, sign, memory, vehicle_from_map, now, turns, &n)) return r;
   r.conflicts = n;
   double lo = 0.0, hi = u_in;
-  if (conflict(0.0, sign, memory, vehicle_from_map, now, nullptr)) {
+  if (conflict(0.0, sign, memory, vehicle_from_map, now, turns, nullptr)) {
     hi = 0.0;  // someone can reach the face within the dead time alone: stop
   } else {
     for (int it = 0; it < opt_.iterations; ++it) {
       const double mid = 0.5 * (lo + hi);
-      (conflict(mid, sign, memory, vehicle_from_map, now, nullptr) ? hi : lo) = mid;
+      (conflict(mid, sign, memory, vehicle_from_map, now, turns, nullptr) ? hi : lo) = mid;
     }
   }
   r.cap = lo;

@@ -23,6 +23,13 @@
 // or behind the car and must cross into that half-plane, in view, before the front face can reach him
 // (the tracker picks him up there; the avoidance sees him at once). Reverse: every remembered sighting
 // (nothing behind the car is ever in view).
+// Sides (session 6): a turning car's sides move sideways (bi-steering: the rear swings out opposite to the
+// front), and a pedestrian walking into a side that closes on him at > 0.05 m/s is the car's fault
+// (aggressive / students001: side contacts at x -0.33..1.23 m, 0.05-0.15 m/s, steering 0.09-0.35 rad,
+// car 0.17-0.7 m/s). With the turn given (GovernorTurn: yaw rate per metre of front-wheel travel and the
+// ICR's x), a pedestrian whose disc reaches a side band (|y| <= half width + the disc, x within the
+// footprint +- the disc) at t conflicts when the side's lateral velocity there towards him,
+// u(t) kappa (x_side - icr_x), exceeds side_closing_max (u(t): the speed after the dead time and braking).
 // By construction a car that obeys the cap is at rest when a pedestrian whose motion stays within the
 // model reaches its leading face; a pedestrian faster or more erratic than the model, or never tracked
 // (outside the laser's field and never seen), is not covered.
@@ -46,9 +53,17 @@ struct PedestrianGovernorOptions {
   double face_depth = 0.4;      // m, depth of the leading-face zone behind the face
   double forward_fresh_s = 1.0; // s, forward: only sightings at most this old (see the header comment)
   double stop_speed = 0.05;     // m/s, caps below this become 0 (a closing speed at or below 0.05 m/s is not at fault)
+  double side_closing_max = 0.04;  // m/s, lateral speed of a side towards a pedestrian who can reach it (< the 0.05 rule)
   int samples = 8;              // time samples over [0, T]
   int iterations = 10;          // bisection steps
   bool use_velocity = true;     // false: every pedestrian predicted standing (the "prediction off" comparison)
+};
+
+// The car's turn for the side check: forward yaw rate per metre of front-wheel travel (rad/m, > 0 counter-
+// clockwise; = +-1 / |F - ICR|) and the x of the ICR in the R frame. kappa = 0: straight (no side motion).
+struct GovernorTurn {
+  double kappa = 0.0;
+  double icr_x = 0.0;
 };
 
 struct GovernorResult {
@@ -64,7 +79,10 @@ class PedestrianGovernor {
   PedestrianGovernor(const PedestrianGovernorOptions& options, double front_x, double rear_x, double half_width);
 
   // v: signed desired speed (after the avoidance). memory: the pedestrians (blind_zone_guard.hpp).
-  GovernorResult limit(double v, const BlindZoneGuard& memory, const Pose2& map_from_vehicle, double now) const;
+  // turn_a / turn_b: the turns to check the sides for (e.g. the measured and the commanded steering; the
+  // worse counts); default straight.
+  GovernorResult limit(double v, const BlindZoneGuard& memory, const Pose2& map_from_vehicle, double now,
+                       const GovernorTurn& turn_a = {}, const GovernorTurn& turn_b = {}) const;
   // Stopping distance (m) from speed u >= 0 under the model (dead time, then decel).
   double stoppingDistance(double u) const { return u * opt_.lag_s + u * u / (2.0 * opt_.decel); }
   const PedestrianGovernorOptions& options() const { return opt_; }
@@ -72,7 +90,8 @@ class PedestrianGovernor {
 
  private:
   bool conflict(double u, double sign, const BlindZoneGuard& memory, const Pose2& vehicle_from_map, double now,
-                int* count) const;
+                const GovernorTurn (&turns)[2], int* count) const;
+  double sideClosing(double x_rel, double y_rel, double speed, double sign, const GovernorTurn (&turns)[2]) const;
   PedestrianGovernorOptions opt_;
   double front_x_, rear_x_, half_width_;
 };

@@ -26,7 +26,7 @@ ReplanReason ReplanMonitor::update(const ReplanInputs& in, double dt) {
   ReplanReason r = ReplanReason::kNone;
   if (in.deviation > opt_.deviation_max) r = ReplanReason::kDeviation;
   else if (in.frozen_for_s > opt_.frozen_timeout_s) r = ReplanReason::kFrozenTooLong;
-  else if (blocked_for_ > opt_.blocked_timeout_s) r = ReplanReason::kBlocked;
+  else if (blocked_for_ > (in.people_near ? opt_.blocked_people_timeout_s : opt_.blocked_timeout_s)) r = ReplanReason::kBlocked;
   else if (end_for_ > opt_.end_timeout_s) r = ReplanReason::kEndNotReached;
   if (r != ReplanReason::kNone) {
     cooldown_ = opt_.cooldown_s;

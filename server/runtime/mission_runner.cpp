@@ -130,6 +130,14 @@ TickTelemetry MissionRunner::latestTelemetry() const {
   return published_;
 }
 
+GovernorTurn MissionRunner::turnOf(double phi) const {
+  if (std::fabs(phi) < 1e-4) return {};
+  const Vec2 c = model_->icr(phi);
+  const double r_front = std::hypot(model_->wheelbase() - c.x(), c.y());
+  if (!(r_front > 1e-6) || !std::isfinite(r_front)) return {};
+  return {(c.y() > 0.0 ? 1.0 : -1.0) / r_front, c.x()};
+}
+
 Command MissionRunner::stopCommand(StopReason r, double dt) {
   tel_.stop = r;
   const LimitedCommand lc = limiter_.apply(Command::stop(limiter_.last().phi), dt);
@@ -297,7 +305,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, depth);
     }
     // Pedestrians (seen now or remembered): the car must be able to stop before they can reach it.
-    const GovernorResult g = governor_.limit(avoided.v, blind_, pose, now);
+    const GovernorResult g = governor_.limit(avoided.v, blind_, pose, now, turnOf(est.phi), turnOf(avoided.phi));
     avoided.v = g.v;
     tel_.governor_cap = g.limited ? g.cap : 1e9;
     // Stop band: the sub-models scale V_d (mu_V = V_d sig(D)), so with a pedestrian at contact and a
@@ -326,15 +334,19 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
         return creep_.sweptFree(near_vehicle_, near_count_, straight, straight ? Vec2::Zero() : model_->icr(phi), need);
       };
       const double free_now = sweep(est.phi);
-      // The avoidance's steering first (it dodges what the sectors see), else the plan's.
-      double phi = avoided.phi, free = std::min(free_now, sweep(avoided.phi));
+      // The avoidance's steering first while it is dodging (moving: it steers around what the sectors
+      // see), else the plan's (the avoidance's steering at V = 0 is the argmax of a flat ridge, often full
+      // lock, and a turning car's sides sweep sideways); then the other one.
+      const double first = avoided.v > 0.0 ? avoided.phi : desired.phi;
+      const double second = avoided.v > 0.0 ? desired.phi : avoided.phi;
+      double phi = first, free = std::min(free_now, sweep(first));
       if (free < need - 1e-9) {
-        phi = desired.phi;
-        free = std::min(free_now, sweep(desired.phi));
+        phi = second;
+        free = std::min(free_now, sweep(second));
       }
       tel_.creep_free_m = free;
       if (free >= need - 1e-9) {
-        const GovernorResult gc = governor_.limit(u_creep, blind_, pose, now);
+        const GovernorResult gc = governor_.limit(u_creep, blind_, pose, now, turnOf(est.phi), turnOf(phi));
         if (gc.v >= opt_.avoidance_stop_speed) {
           avoided = {gc.v, phi};
           tel_.creep = true;
@@ -357,7 +369,8 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   // anti-windup bounds its lead over the measured state, and a large deviation hands over to the TTB.
   // 9. Replanning triggers.
   const bool at_end = sel.tau >= trajectory_->duration() - 1e-9;
-  const ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end}, dt);
+  const bool people_near = creep_.peopleNear(blind_, pose, now) > 0;
+  const ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end, people_near}, dt);
   if (rr != ReplanReason::kNone && !replan_pending_ && planner_) {
     ReplanRequest req;
     req.sequence = ++replans_;

@@ -197,6 +197,7 @@ class MissionRunner {
 
  private:
   Command stopCommand(StopReason r, double dt);
+  GovernorTurn turnOf(double phi) const;  // the governor's side check for front steering phi
 
   std::shared_ptr<const VehicleModel> model_;
   std::unique_ptr<Localiser> localiser_;

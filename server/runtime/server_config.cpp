@@ -105,12 +105,13 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.planner_safety_margin_m = p->number("safety_margin_m", c.planner_safety_margin_m, 0.0, 2.0);
       c.planner_nice = p->integer("nice", c.planner_nice, 0, 19);
       if (auto r = p->optional("replan")) {
-        r->rejectUnknown({"enabled", "frozen_timeout_s", "blocked_timeout_s", "deviation_max_m", "end_timeout_s", "cooldown_s",
-                          "people_margin_m", "max_reverse_m"});
+        r->rejectUnknown({"enabled", "frozen_timeout_s", "blocked_timeout_s", "blocked_people_timeout_s", "deviation_max_m",
+                          "end_timeout_s", "cooldown_s", "people_margin_m", "max_reverse_m"});
         auto& o = c.replan;
         c.replan_enabled = r->boolean("enabled", true);
         o.frozen_timeout_s = r->number("frozen_timeout_s", o.frozen_timeout_s, 0.5, 600.0);
         o.blocked_timeout_s = r->number("blocked_timeout_s", o.blocked_timeout_s, 0.5, 600.0);
+        o.blocked_people_timeout_s = r->number("blocked_people_timeout_s", o.blocked_people_timeout_s, 0.5, 600.0);
         o.deviation_max = r->number("deviation_max_m", o.deviation_max, 0.01, 100.0);
         o.end_timeout_s = r->number("end_timeout_s", o.end_timeout_s, 0.1, 600.0);
         o.cooldown_s = r->number("cooldown_s", o.cooldown_s, 0.5, 600.0);

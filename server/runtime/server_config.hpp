@@ -14,7 +14,7 @@
 //               (laser sim needs vehicle sim; the legacy `type: sim` means vehicle + laser sim)
 //     maps:    {directory: ../var/maps}
 //     planner: {budget_s: 2.0, nice: 10,
-//               replan: {enabled: true, frozen_timeout_s: 8, blocked_timeout_s: 5, deviation_max_m: 3,
+//               replan: {enabled: true, frozen_timeout_s: 8, blocked_timeout_s: 5, blocked_people_timeout_s: 15, deviation_max_m: 3,
 //                        end_timeout_s: 2, cooldown_s: 3, people_margin_m: 1.0, max_reverse_m: 10}}
 //     log:     {level: info}
 #include <string>

@@ -95,5 +95,25 @@ TEST(BlindZoneGuard, ForgetsASightingWhoseDiscWasSeenEmpty) {
   EXPECT_EQ(b.guard.remembered(), 1);
 }
 
+TEST(PedestrianGovernor, ATurningCarsSideThatSwingsTowardsAPedestrianBesideItIsCapped) {
+  // A pedestrian standing 0.35 m beside the right rear of the car (R frame (-0.2, -0.95)): driving
+  // straight, or turning right (the rear swings left, away from him), the side does not close on him;
+  // turning left at full lock the bi-steered rear swings right at 0.46 v towards him, so the speed is
+  // capped to keep that below side_closing_max (the at-fault rule's 0.05 m/s, with margin).
+  Walker s(Vec2(0.8, -0.95), Vec2::Zero());
+  ASSERT_EQ(s.guard.remembered(), 1);
+  const PedestrianGovernor g(PedestrianGovernorOptions{}, kFront, kRear, kHalf);
+  const Pose2 car{1.0, 0.0, 0.0};
+  const GovernorTurn left{1.0 / std::hypot(0.6, 1.64), 0.6}, right{-1.0 / std::hypot(0.6, 1.64), 0.6};
+  EXPECT_FALSE(g.limit(1.0, s.guard, car, 1.0).limited);
+  EXPECT_FALSE(g.limit(1.0, s.guard, car, 1.0, right, right).limited);
+  const GovernorResult r = g.limit(1.0, s.guard, car, 1.0, left, GovernorTurn{});
+  EXPECT_TRUE(r.limited);
+  const double closing_per_v = left.kappa * (0.6 - (-0.2));  // lateral speed of the side at x = -0.2 per m/s
+  EXPECT_LE(r.v * closing_per_v, g.options().side_closing_max + 1e-3);
+  // Either turn counts (measured vs commanded steering).
+  EXPECT_TRUE(g.limit(1.0, s.guard, car, 1.0, right, left).limited);
+}
+
 }  // namespace
 }  // namespace bisnav

@@ -126,6 +126,23 @@ TEST(ReplanMonitor, BlockedTriggersAfterTimeoutThenCoolsDown) {
   for (int n = 0; n < 400; ++n) EXPECT_EQ(m2.update({0.0, 0.5, 1.0, 0.2}, 0.05), ReplanReason::kNone);
 }
 
+TEST(ReplanMonitor, BlockedAmongPeopleWaitsLongerBeforeAReplan) {
+  // Held still with pedestrians tracked around the car: blocked_people_timeout_s (15 s), not 5 s.
+  ReplanMonitor mon;
+  int n_trig = -1;
+  for (int n = 0; n < 400 && n_trig < 0; ++n)
+    if (mon.update({0.0, 0.0, 1.0, 0.2, false, true}, 0.05) == ReplanReason::kBlocked) n_trig = n;
+  EXPECT_GE(n_trig, 298);  // 15 s of 0.05 s ticks
+  EXPECT_LE(n_trig, 302);
+  // The people leave after 6 s held: the 5 s timeout applies again at once.
+  ReplanMonitor m2;
+  int fired = -1;
+  for (int n = 0; n < 400 && fired < 0; ++n)
+    if (m2.update({0.0, 0.0, 1.0, 0.2, false, n < 120}, 0.05) == ReplanReason::kBlocked) fired = n;
+  EXPECT_GE(fired, 119);
+  EXPECT_LE(fired, 121);
+}
+
 TEST(ReplanMonitor, FrozenAndDeviation) {
   ReplanMonitor mon;
   EXPECT_EQ(mon.update({9.0, 0.5, 1.0, 0.2}, 0.05), ReplanReason::kFrozenTooLong);
