@@ -195,7 +195,8 @@ void AppImpl::runReplan(const ReplanRequest& request) {
     policy.people_margin_m = cfg_.replan_people_margin_m;
     policy.max_reverse_m = cfg_.replan_max_reverse_m;
     const TickTelemetry now_tel = runner->latestTelemetry();
-    policy.forward_first = now_tel.out_of_view_near > 0;  // the runner's reverse gate holds reverse now
+    // The runner's reverse gate holds reverse now, and its tracks are pedestrians (MissionRunner::hasStaticMap).
+    policy.forward_first = runner->hasStaticMap() && now_tel.out_of_view_near > 0;
     const ReplanOutcome out = planReplan(model_, *grid_, **field, recent_scans_.snapshot(), req, plannerOptions(), policy,
                                          now_tel.remembered_tracks);
     for (std::size_t k = 0; k + 1 < out.attempts.size(); ++k) {

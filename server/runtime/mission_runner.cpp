@@ -305,7 +305,13 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, depth);
     }
     // Pedestrians (seen now or remembered): the car must be able to stop before they can reach it.
-    const GovernorResult g = governor_.limit(avoided.v, blind_, pose, now, turnOf(est.phi), turnOf(avoided.phi));
+    // The side check and the creep need "track = pedestrian": only with the static map (the tracker then
+    // sees the unmapped returns only; without it the ends of parked cars are tracks too, and bisnavd does
+    // not set one yet).
+    const bool people_known = static_cast<bool>(static_map_);
+    const GovernorTurn turn_now = people_known ? turnOf(est.phi) : GovernorTurn{};
+    const GovernorResult g =
+        governor_.limit(avoided.v, blind_, pose, now, turn_now, people_known ? turnOf(avoided.phi) : GovernorTurn{});
     avoided.v = g.v;
     tel_.governor_cap = g.limited ? g.cap : 1e9;
     // Stop band: the sub-models scale V_d (mu_V = V_d sig(D)), so with a pedestrian at contact and a
@@ -323,7 +329,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     const double u_creep = std::min(creep_.options().speed, desired.v);
     bool blinded = false;
     for (int k = 0; k < sectors_raw_.count; ++k) blinded = blinded || sectors_raw_.d[static_cast<std::size_t>(k)] <= 0.0;
-    if (creep_.options().enabled && !blinded && desired.v > opt_.avoidance_stop_speed && avoided.v >= 0.0 &&
+    if (creep_.options().enabled && people_known && !blinded && desired.v > opt_.avoidance_stop_speed && avoided.v >= 0.0 &&
         avoided.v < u_creep && creep_.peopleNear(blind_, pose, now) > 0) {
       const Pose2 vehicle_from_map = pose.inverse();
       for (int i = 0; i < near_count_; ++i)
@@ -369,7 +375,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   // anti-windup bounds its lead over the measured state, and a large deviation hands over to the TTB.
   // 9. Replanning triggers.
   const bool at_end = sel.tau >= trajectory_->duration() - 1e-9;
-  const bool people_near = creep_.peopleNear(blind_, pose, now) > 0;
+  const bool people_near = static_map_ && creep_.peopleNear(blind_, pose, now) > 0;
   const ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end, people_near}, dt);
   if (rr != ReplanReason::kNone && !replan_pending_ && planner_) {
     ReplanRequest req;

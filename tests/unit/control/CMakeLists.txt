@@ -2,5 +2,5 @@
 bisnav_add_test(control_flat_law_test SOURCES flat_control_law_test.cpp LIBS bisnav_control)
 bisnav_add_test(control_ttb_selector_test SOURCES ttb_selector_test.cpp LIBS bisnav_control bisnav_avoidance)
 bisnav_add_test(control_limiter_replan_test SOURCES limiter_replan_test.cpp LIBS bisnav_control)
-bisnav_add_test(control_mission_runner_test SOURCES mission_runner_test.cpp LIBS bisnav_mission_runner)
+bisnav_add_test(control_mission_runner_test SOURCES mission_runner_test.cpp LIBS bisnav_mission_runner bisnav_distance_field)
 bisnav_add_test(control_flat_tracking_lag_test SOURCES flat_tracking_lag_test.cpp LIBS bisnav_control)

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "navigation/mapping/distance_field.hpp"
 #include "tests/unit/control/control_test_util.hpp"
 
 // ---- counting allocator (whole test binary) ----
@@ -229,6 +230,14 @@ FollowResult followAWalker(bool creep, double walk_speed, double side_y) {
   auto opt = optionsTo(40.0);
   opt.creep.enabled = creep;
   MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock);
+  // An empty static map (the creep and the side check need it: tracks are then unmapped returns only).
+  OccupancyGrid empty;
+  empty.geometry.origin = Vec2(-10.0, -10.0);
+  empty.geometry.resolution = 0.1;
+  empty.geometry.width = 800;
+  empty.geometry.height = 200;
+  empty.cells.assign(empty.geometry.cells(), OccupancyGrid::kFree);
+  runner.setStaticMap(std::make_shared<const DistanceField>(buildDistanceField(empty)));
   runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 40.0, 1.5)));
   FollowResult r;
   const double x0 = rig.truth.x;
