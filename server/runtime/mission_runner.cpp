@@ -25,6 +25,10 @@ double threadCpuNow() {
 
 // The avoidance grid spans the vehicle's command range with the verified resolution (tech-notes §3:
 // 0.0125 m/s, 0.005 rad).
+// The creep's swept check needs the returns within its reach only (footprint + stopping distance).
+constexpr int kNearCapacity = 1024;
+constexpr float kNearRange = 3.0f;  // m from the laser
+
 AvoidanceOptions avoidanceFor(AvoidanceOptions o, const CommandLimitTable& t, const SectorOptions& s) {
   o.sectors = s.sectors;
   o.fov_min = s.fov_min;
@@ -90,6 +94,13 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
                 }(),
                 blind_.rearX(), blind_.halfWidth()),
       seen_free_(options.seen_free),
+      creep_(options.creep, blind_.rearX(),
+             [&] {
+               double x = 0.0;
+               for (const Vec2& c : model_->params().footprint) x = std::max(x, c.x());
+               return x;
+             }(),
+             blind_.halfWidth()),
       monitor_(options.replan),
       limiter_(options.limits, options.speed_servo),
       grid_(avoidance_.makeDisplayGrid()) {
@@ -105,6 +116,8 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
   sectors_relieved_ = sectors_;
   unmapped_scan_.ranges.reserve(4096);  // the scan copy for the tracker (static relief): no allocation per tick
   unmapped_scan_.intensities.reserve(4096);
+  near_map_.resize(static_cast<std::size_t>(kNearCapacity));  // the creep's scan points: fixed capacity
+  near_vehicle_.resize(static_cast<std::size_t>(kNearCapacity));
   want_distribution_.store(opt_.publish_distribution);
 }
 
@@ -116,6 +129,14 @@ void MissionRunner::offerTrajectory(std::shared_ptr<const Trajectory> trajectory
 TickTelemetry MissionRunner::latestTelemetry() const {
   std::lock_guard<std::mutex> lock(tel_mutex_);
   return published_;
+}
+
+GovernorTurn MissionRunner::turnOf(double phi) const {
+  if (std::fabs(phi) < 1e-4) return {};
+  const Vec2 c = model_->icr(phi);
+  const double r_front = std::hypot(model_->wheelbase() - c.x(), c.y());
+  if (!(r_front > 1e-6) || !std::isfinite(r_front)) return {};
+  return {(c.y() > 0.0 ? 1.0 : -1.0) / r_front, c.x()};
 }
 
 Command MissionRunner::stopCommand(StopReason r, double dt) {
@@ -193,6 +214,11 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     blind_.forgetSeenFree(*scan, pose, scan->vehicle_from_laser, now);
     seen_free_.observe(*scan, pose, scan->vehicle_from_laser);
     vehicle_from_laser_ = scan->vehicle_from_laser;
+    // The returns near the car (every return: people, parked cars) for the creep's swept check, kept in
+    // the map frame so that later ticks see them where they were.
+    near_count_ = 0;
+    for (std::size_t i = 0; i < scan->size() && near_count_ < kNearCapacity; ++i)
+      if (scan->valid(i) && scan->ranges[i] < kNearRange) near_map_[static_cast<std::size_t>(near_count_++)] = pose * scan->pointInVehicle(i);
   }
   // The avoidance input is chosen after the selector (step 6): relieved sectors only while the car is on
   // its plan (flat mode), the raw ones once it has left it (TTB / frozen: dodging, or off the path the
@@ -265,6 +291,10 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   }
   // 7. Avoidance (sequential fusion: the law's command is the desired command).
   Command avoided = desired;
+  tel_.out_of_view_near =
+      blind_.rememberedOutOfViewWithin(pose, seen_free_.options().people_radius, now, seen_free_.options().out_of_view_s);
+  tel_.creep = false;
+  tel_.creep_free_m = -1.0;
   if (opt_.use_avoidance) {
     const AvoidanceResult r = avoidance_.fuse(desired.v, desired.phi, sectors_.view());
     avoided = {r.v, r.phi};
@@ -282,14 +312,19 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     // it). Where nobody was seen lately, or everyone near is tracked in front now, reversing is not gated
     // (the remembered-track and static rear checks above hold): people standing in front of a car whose
     // replan backs away from them must not trap it (the e2e "arrive" step stood 45 s).
-    if (avoided.v < 0.0 && blind_.rememberedOutOfViewWithin(pose, seen_free_.options().people_radius, now,
-                                                            seen_free_.options().out_of_view_s) > 0) {
+    if (avoided.v < 0.0 && tel_.out_of_view_near > 0) {
       const double depth = seen_free_.rearSeenFreeDepth(pose, blind_.rearX(), blind_.halfWidth(), now);
       avoided.v = blind_.limitReverse(avoided.v, depth, 0.0);
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, depth);
     }
     // Pedestrians (seen now or remembered): the car must be able to stop before they can reach it.
-    const GovernorResult g = governor_.limit(avoided.v, blind_, pose, now);
+    // The side check and the creep need "track = pedestrian": only with the static map (the tracker then
+    // sees the unmapped returns only; without it the ends of parked cars are tracks too, and bisnavd does
+    // not set one yet).
+    const bool people_known = static_cast<bool>(static_map_);
+    const GovernorTurn turn_now = people_known ? turnOf(est.phi) : GovernorTurn{};
+    const GovernorResult g =
+        governor_.limit(avoided.v, blind_, pose, now, turn_now, people_known ? turnOf(avoided.phi) : GovernorTurn{});
     avoided.v = g.v;
     tel_.governor_cap = g.limited ? g.cap : 1e9;
     tel_.governor_who[4] = -1.0;
@@ -312,6 +347,42 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       tel_.stop_band = avoided.v != 0.0;
       avoided.v = 0.0;
     }
+    // Crowd creep (crowd_creep.hpp): forward, among people, the footprint's sweep over the stopping
+    // distance + margin free of returns for the measured and the chosen steering, the governor agreeing.
+    const double u_creep = std::min(creep_.options().speed, desired.v);
+    bool blinded = false;
+    for (int k = 0; k < sectors_raw_.count; ++k) blinded = blinded || sectors_raw_.d[static_cast<std::size_t>(k)] <= 0.0;
+    if (creep_.options().enabled && people_known && !blinded && desired.v > opt_.avoidance_stop_speed && avoided.v >= 0.0 &&
+        avoided.v < u_creep && creep_.peopleNear(blind_, pose, now) > 0) {
+      const Pose2 vehicle_from_map = pose.inverse();
+      for (int i = 0; i < near_count_; ++i)
+        near_vehicle_[static_cast<std::size_t>(i)] = vehicle_from_map * near_map_[static_cast<std::size_t>(i)];
+      const double need = governor_.stoppingDistance(u_creep) + creep_.options().margin;
+      auto sweep = [&](double phi) {
+        const bool straight = std::fabs(phi) < 1e-3;
+        return creep_.sweptFree(near_vehicle_, near_count_, straight, straight ? Vec2::Zero() : model_->icr(phi), need);
+      };
+      const double free_now = sweep(est.phi);
+      // The avoidance's steering first while it is dodging (moving: it steers around what the sectors
+      // see), else the plan's (the avoidance's steering at V = 0 is the argmax of a flat ridge, often full
+      // lock, and a turning car's sides sweep sideways); then the other one.
+      const double first = avoided.v > 0.0 ? avoided.phi : desired.phi;
+      const double second = avoided.v > 0.0 ? desired.phi : avoided.phi;
+      double phi = first, free = std::min(free_now, sweep(first));
+      if (free < need - 1e-9) {
+        phi = second;
+        free = std::min(free_now, sweep(second));
+      }
+      tel_.creep_free_m = free;
+      if (free >= need - 1e-9) {
+        const GovernorResult gc = governor_.limit(u_creep, blind_, pose, now, turnOf(est.phi), turnOf(phi));
+        if (gc.v >= opt_.avoidance_stop_speed) {
+          avoided = {gc.v, phi};
+          tel_.creep = true;
+          tel_.governor_cap = gc.limited ? gc.cap : 1e9;
+        }
+      }
+    }
     if (want_distribution_.load(std::memory_order_relaxed)) {
       avoidance_.fusedGrid(grid_);
       tel_.has_distribution = true;
@@ -327,7 +398,8 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   // anti-windup bounds its lead over the measured state, and a large deviation hands over to the TTB.
   // 9. Replanning triggers.
   const bool at_end = sel.tau >= trajectory_->duration() - 1e-9;
-  const ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end}, dt);
+  const bool people_near = static_map_ && creep_.peopleNear(blind_, pose, now) > 0;
+  const ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end, people_near}, dt);
   tel_.blocked_for_s = monitor_.blockedFor();
   if (rr != ReplanReason::kNone && !replan_pending_ && planner_) {
     ReplanRequest req;
