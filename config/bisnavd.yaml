@@ -39,6 +39,7 @@ bisnavd:
       enabled: true
       frozen_timeout_s: 8
       blocked_timeout_s: 5
+      blocked_people_timeout_s: 15   # blocked while pedestrians are near: wait longer before replanning (a crowd opens)
       deviation_max_m: 3
       end_timeout_s: 2
       cooldown_s: 3
