@@ -266,6 +266,8 @@ TEST(MissionRunner, AReplanWhileDrivingHandsOverWithoutSlowingDown) {
     rig.act(c, dt);
   }
   EXPECT_GT(min_v, 0.9 * v0);
+}
+
 // A pedestrian walking slowly ahead of the car in a lane too narrow to pass him (unmapped walls 0.6 m
 // beside the car, as a crowd's people beside it): the §3 avoidance alone scales V_d by sig(D) of every
 // near sector below the stop band and the car stands still behind him (the dense-crowd deadlock: with
