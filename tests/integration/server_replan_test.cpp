@@ -4,8 +4,10 @@
 // the replans show in /state (mission.replans, mission.lastReplan), on the WebSocket ("replan"
 // events) and in /metrics (bisnav_replans_total). The trigger is made to fire on purpose: the
 // deviation threshold is set to 1 cm (the monitor itself is unit tested in tests/unit/control).
-// Switch-over without a jerk: across the whole run, consecutive commands differ by at most what
-// the vehicle's acceleration limit allows in one tick, and no control tick is missed.
+// Switch-over without a jerk: across the whole run, consecutive commands speed up by at most what
+// the vehicle's acceleration limit allows in one tick (slow down within the limiter's braking bound:
+// a plan handed over at the request's speed may brake a car that sped up meanwhile), and no control
+// tick is missed.
 #include <algorithm>
 #include <cmath>
 
@@ -81,7 +83,7 @@ TEST(ServerReplan, ReplansAreWiredToThePlannerWorkerAndSwitchSmoothly) {
   int replan_events = 0, switched_events = 0, planning_events = 0;
   bool saw_replanning_state = false;
   std::vector<std::string> path_ids;
-  double prev_v = 0.0, prev_t = -1.0, max_dv_rate = 0.0;
+  double prev_v = 0.0, prev_t = -1.0, max_up_rate = 0.0, max_down_rate = 0.0;
   std::uint64_t missed0 = ~0ull, missed1 = 0;
   std::string final_state;
   double second_switch_t = -1.0, first_replan_t = 0.0;
@@ -99,7 +101,12 @@ TEST(ServerReplan, ReplansAreWiredToThePlannerWorkerAndSwitchSmoothly) {
       }
     } else if (j["type"] == "telemetry") {
       const double v = j["command"]["v"].get<double>(), t = j["t"].get<double>();
-      if (prev_t >= 0.0 && t > prev_t) max_dv_rate = std::max(max_dv_rate, std::abs(v - prev_v) / (t - prev_t));
+      if (prev_t >= 0.0 && t > prev_t) {
+        // Speeding up is held to the vehicle's a_max, slowing down to the limiter's braking bound.
+        const double rate = std::abs(v - prev_v) / (t - prev_t);
+        const bool up = std::abs(v) > std::abs(prev_v) && v * prev_v >= 0.0;
+        (up ? max_up_rate : max_down_rate) = std::max(up ? max_up_rate : max_down_rate, rate);
+      }
       prev_v = v, prev_t = t;
       const auto missed = j["diagnostics"]["missedTicks"].get<std::uint64_t>();
       if (missed0 == ~0ull) missed0 = missed;
@@ -116,9 +123,11 @@ TEST(ServerReplan, ReplansAreWiredToThePlannerWorkerAndSwitchSmoothly) {
   }
   const Json s = state();
   const std::string metrics = call(bhttp::verb::get, "/metrics").body;
-  std::printf("REPLAN: %d replan events, %d switched, final mission state %s, max |dv/dt| of the command %.2f m/s^2 "
-              "(a_max %.2f), missed ticks %llu; lastReplan %s\n",
-              replan_events, switched_events, s["mission"]["state"].get<std::string>().c_str(), max_dv_rate, a_max,
+  const double a_brake = std::max(2.5 * a_max, 1.5);  // limitTableFrom (command_limiter.hpp)
+  std::printf("REPLAN: %d replan events, %d switched, final mission state %s, max |dv/dt| of the command speeding up "
+              "%.2f m/s^2 (a_max %.2f), slowing down %.2f (a_brake %.2f), missed ticks %llu; lastReplan %s\n",
+              replan_events, switched_events, s["mission"]["state"].get<std::string>().c_str(), max_up_rate, a_max,
+              max_down_rate, a_brake,
               static_cast<unsigned long long>(missed1 - missed0), s["mission"]["lastReplan"].dump().c_str());
   EXPECT_GE(replan_events, 2) << "each replan announces itself (planning) and its outcome";
   EXPECT_GE(switched_events, 1) << "at least one replan produced a new trajectory";
@@ -131,7 +140,8 @@ TEST(ServerReplan, ReplansAreWiredToThePlannerWorkerAndSwitchSmoothly) {
   ASSERT_TRUE(s["mission"]["lastReplan"].is_object()) << s.dump();
   EXPECT_NE(metrics.find("bisnav_replans_total{result=\"requested\"}"), std::string::npos);
   EXPECT_EQ(metrics.find("bisnav_replans_total{result=\"switched\"} 0\n"), std::string::npos) << metrics;
-  EXPECT_LE(max_dv_rate, a_max * 1.05 + 0.05) << "a jerk at a switch-over (command speed step larger than a_max dt)";
+  EXPECT_LE(max_up_rate, a_max * 1.05 + 0.05) << "a speed burst at a switch-over (command speed-up step larger than a_max dt)";
+  EXPECT_LE(max_down_rate, a_brake * 1.05 + 0.05) << "a braking step beyond the limiter's bound";
   EXPECT_EQ(missed1 - missed0, 0u) << "the control thread missed ticks while the planner worker replanned";
   // At most one switch-over per cooldown (1.5 s) however often the monitor fires.
   const double exec_s = s["mission"]["lastReplan"]["t"].get<double>() - first_replan_t;
