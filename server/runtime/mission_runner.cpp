@@ -26,7 +26,7 @@ double threadCpuNow() {
 // The avoidance grid spans the vehicle's command range with the verified resolution (tech-notes §3:
 // 0.0125 m/s, 0.005 rad).
 // The creep's swept check needs the returns within its reach only (footprint + stopping distance).
-constexpr int kNearCapacity = 1024;
+constexpr int kNearCapacity = 4096;  // scan returns + the static map's obstacle edges near the car
 constexpr float kNearRange = 3.0f;  // m from the laser
 
 AvoidanceOptions avoidanceFor(AvoidanceOptions o, const CommandLimitTable& t, const SectorOptions& s) {
@@ -129,6 +129,26 @@ void MissionRunner::offerTrajectory(std::shared_ptr<const Trajectory> trajectory
 TickTelemetry MissionRunner::latestTelemetry() const {
   std::lock_guard<std::mutex> lock(tel_mutex_);
   return published_;
+}
+
+int MissionRunner::appendStaticEdges(const Pose2& pose, int count) {
+  if (!static_map_) return count;
+  const DistanceField& f = *static_map_;
+  const GridGeometry& g = f.geometry;
+  const double reach = 3.5;  // m around R: the footprint (< 2 m from R) swept over the creep's <= 0.6 m
+  const int c0 = std::max(0, g.col(pose.x - reach)), c1 = std::min(g.width - 1, g.col(pose.x + reach));
+  const int r0 = std::max(0, g.row(pose.y - reach)), r1 = std::min(g.height - 1, g.row(pose.y + reach));
+  const Pose2 vehicle_from_map = pose.inverse();
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c) {
+      if (count >= kNearCapacity) return count;
+      if (f.dist[g.index(c, r)] > 0.0f) continue;
+      // An edge cell: an obstacle cell with a free 4-neighbour (the interior cannot be reached first).
+      const bool edge = (c > 0 && f.dist[g.index(c - 1, r)] > 0.0f) || (c + 1 < g.width && f.dist[g.index(c + 1, r)] > 0.0f) ||
+                        (r > 0 && f.dist[g.index(c, r - 1)] > 0.0f) || (r + 1 < g.height && f.dist[g.index(c, r + 1)] > 0.0f);
+      if (edge) near_vehicle_[static_cast<std::size_t>(count++)] = vehicle_from_map * g.cellCentre(c, r);
+    }
+  return count;
 }
 
 GovernorTurn MissionRunner::turnOf(double phi) const {
@@ -357,10 +377,14 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       const Pose2 vehicle_from_map = pose.inverse();
       for (int i = 0; i < near_count_; ++i)
         near_vehicle_[static_cast<std::size_t>(i)] = vehicle_from_map * near_map_[static_cast<std::size_t>(i)];
+      // The stored map's obstacle edges near the car too: a turning car's sides and rear swing where the
+      // front laser does not look (aggressive seed 1: the rear corner swung into a parked car beside it
+      // while creeping at full lock; the scan saw nothing there).
+      const int n_points = appendStaticEdges(pose, near_count_);
       const double need = governor_.stoppingDistance(u_creep) + creep_.options().margin;
       auto sweep = [&](double phi) {
         const bool straight = std::fabs(phi) < 1e-3;
-        return creep_.sweptFree(near_vehicle_, near_count_, straight, straight ? Vec2::Zero() : model_->icr(phi), need);
+        return creep_.sweptFree(near_vehicle_, n_points, straight, straight ? Vec2::Zero() : model_->icr(phi), need);
       };
       const double free_now = sweep(est.phi);
       // The avoidance's steering first while it is dodging (moving: it steers around what the sectors

@@ -208,7 +208,10 @@ class MissionRunner {
 
  private:
   Command stopCommand(StopReason r, double dt);
-  GovernorTurn turnOf(double phi) const;  // the governor's side check for front steering phi
+  GovernorTurn turnOf(double phi) const;
+  // Appends the stored map's obstacle-edge cells within 3.5 m of R (R frame) to near_vehicle_ after
+  // `count` points (capacity-bounded, no allocation); returns the new count. The creep's sweep uses them.
+  int appendStaticEdges(const Pose2& pose, int count);  // the governor's side check for front steering phi
 
   std::shared_ptr<const VehicleModel> model_;
   std::unique_ptr<Localiser> localiser_;
