@@ -29,7 +29,7 @@
 namespace bisnav {
 
 struct CreepOptions {
-  bool enabled = true;
+  bool enabled = false;         // off by default (scenario driver key crowd_creep): see docs/execution.md session 6
   double speed = 0.3;            // m/s, creep speed (stops within 0.21 m: 0.5 s dead time, then 0.8 m/s^2)
   double margin = 0.3;           // m, free length required beyond the stopping distance
   double lateral_margin = 0.15;  // m, the footprint grown by this on every side for the sweep

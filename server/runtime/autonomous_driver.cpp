@@ -37,6 +37,7 @@ struct AutoConfig {
   bool slam = true;
   SlamFilterType filter = SlamFilterType::kGpf;
   bool prediction = true, avoidance = true, static_relief = true;
+  bool crowd_creep = false;  // navigation/avoidance/crowd_creep.hpp (off by default: docs/execution.md session 6)
   StaticReliefOptions relief;  // static_relief_options (navigation/avoidance/static_relief.hpp)
   double budget_s = 5.0, safety_margin = 0.15, replan_latency_s = 0.5;
   int attempts = 3;
@@ -226,6 +227,7 @@ class AutonomousDriver final : public ScenarioDriver {
     m["localiser"] = cfg_.slam ? (slam_ ? slam_->name() : "slam") : "odometry";
     m["prediction"] = cfg_.prediction;
     m["static_relief"] = cfg_.static_relief;
+    m["crowd_creep"] = cfg_.crowd_creep;
     m["plan"] = plan_info_;
     m["replans_failed"] = replans_failed_;
     m["replan_log"] = replan_log_;
@@ -347,6 +349,7 @@ class AutonomousDriver final : public ScenarioDriver {
     opt.flat_law.speed_lead_s = cfg_.speed_lag_s;
     opt.speed_servo.tau_s = cfg_.speed_lag_s;  // the limiter's servo guard (command_limiter.hpp)
     opt.static_relief = cfg_.relief;
+    opt.creep.enabled = cfg_.crowd_creep;
     const Pose2 map_from_odom = start * in.odometry_pose.odom_from_vehicle.inverse();
     std::unique_ptr<Localiser> loc;
     if (cfg_.slam) {
@@ -465,7 +468,7 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
   auto parsed = toResult([&]() -> bool {
     const YamlView& b = ctx.config;
     b.rejectUnknown({"type", "map", "map_from", "mapping", "goal", "goal_tolerance", "speed", "localiser", "filter",
-                     "prediction", "avoidance", "static_relief", "static_relief_options", "planner", "selector",
+                     "prediction", "avoidance", "static_relief", "static_relief_options", "crowd_creep", "planner", "selector",
                      "actuator_lag"});
     const int sources = (b.has("map") ? 1 : 0) + (b.has("map_from") ? 1 : 0) + (b.has("mapping") ? 1 : 0);
     if (sources != 1) b.fail("map", "give exactly one map source: map (saved file), map_from (mapping scenario) or mapping (phase)");
@@ -486,6 +489,7 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
     cfg.prediction = b.boolean("prediction", true);
     cfg.avoidance = b.boolean("avoidance", true);
     cfg.static_relief = b.boolean("static_relief", true);
+    cfg.crowd_creep = b.boolean("crowd_creep", false);
     if (auto r = b.optional("static_relief_options")) {
       r->rejectUnknown({"relief_m", "guard_m", "ramp_m", "match_radius_m"});
       cfg.relief.relief_m = r->number("relief_m", cfg.relief.relief_m, 0.0, 50.0);
