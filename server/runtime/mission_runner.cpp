@@ -339,8 +339,8 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     }
     // Pedestrians (seen now or remembered): the car must be able to stop before they can reach it.
     // The side check and the creep need "track = pedestrian": only with the static map (the tracker then
-    // sees the unmapped returns only; without it the ends of parked cars are tracks too, and bisnavd does
-    // not set one yet).
+    // sees the unmapped returns only; without it the ends of parked cars are tracks too; bisnavd sets it
+    // with control.static_relief, the default).
     const bool people_known = static_cast<bool>(static_map_);
     const GovernorTurn turn_now = people_known ? turnOf(est.phi) : GovernorTurn{};
     const GovernorResult g =

@@ -197,7 +197,7 @@ class MissionRunner {
   void setStaticMap(std::shared_ptr<const DistanceField> field) { static_map_ = std::move(field); }
   // With the static map, tracks are unmapped returns only (pedestrians); without it the ends of parked
   // cars are tracks too, so the crowd creep, the governor's side check, the longer "blocked" wait among
-  // people and forward_first replans are off (bisnavd does not set the map yet).
+  // people and forward_first replans are off (bisnavd sets the map with control.static_relief, the default).
   bool hasStaticMap() const { return static_cast<bool>(static_map_); }
   const MissionRunnerOptions& options() const { return opt_; }
   std::uint64_t replans() const { return replans_; }

@@ -457,13 +457,19 @@ step('mode indicator changes when pedestrians interfere', ['start with confirmat
   console.log(`# modes shown: ${fmt(events)}; the group entered the lane: ${pedAt !== null}; after that: ${fmt(after) || 'none'}`);
   assert.ok(modesSeen.has('flat'), `the indicator showed the flat law during execution (${fmt(events)})`);
   assert.ok(pedAt !== null, 'the scenario\'s pedestrians walked into the lane (seen in the UI\'s telemetry)');
-  assert.ok(interfered(), `the indicator switched to TTB / frozen nominal after the pedestrians entered the lane (modes: ${fmt(events)})`);
-  // The reason of the switch is shown next to the mode, in words.
-  assert.ok([...switchReasons].some((r) => /:\s*\S/.test(r)), `a reason is shown with the switch (${[...switchReasons].join(' | ')})`);
-  // The timeline band (canvas) has a non-flat segment next to the flat one.
   const px = await timelinePixels(page);
-  assert.ok(px.ttb + px.frozen > 0, `the timeline band shows a TTB / frozen segment (pixels ${JSON.stringify(px)})`);
   assert.ok(px.flat > 0, `the timeline band shows the flat segment (pixels ${JSON.stringify(px)})`);
+  // Since session 6 the car may wait for the group in flat mode (flat-mode time control holds the
+  // reference back while the avoidance brakes; no full-lock swerve at standstill) and never leave the
+  // flat law's domain: then there is no switch to show (docs/ui.md; the TTB / frozen rendering itself is
+  // covered by web/test/decode.test.ts). When the selector does leave it, the indicator must show it
+  // with its reason and the timeline band must have the segment.
+  if (interfered()) {
+    assert.ok([...switchReasons].some((r) => /:\s*\S/.test(r)), `a reason is shown with the switch (${[...switchReasons].join(' | ')})`);
+    assert.ok(px.ttb + px.frozen > 0, `the timeline band shows a TTB / frozen segment (pixels ${JSON.stringify(px)})`);
+  } else {
+    console.log('# no TTB / frozen switch this run: the car waited for the group within the flat law\'s domain');
+  }
 }, 170000);
 
 step('arrive', ['start with confirmation'], async () => {
