@@ -10,6 +10,7 @@
 #include "navigation/planning/internal/disc_sweep.hpp"
 #include "navigation/planning/internal/rs_search.hpp"
 #include "tests/unit/planning/test_maps.hpp"
+#include "tests/unit/test_vehicle.hpp"
 
 namespace bisnav::planning_internal {
 namespace {
@@ -93,7 +94,7 @@ TEST(CcSearch, JoinLegsKeepsCuspsAndUnwrapsHeading) {
 TEST(CcSearch, CertifiedClearanceNeverExceedsExactAndAgreesOnValidity) {
   OccupancyGrid g = test::freeGrid(12, 8);
   test::box(g, 5, 3, 6, 5);
-  auto model = VehicleModel::create(cycabDefaults()).value();
+  auto model = test::cycab();
   const auto f = test::field(g);
   const FootprintChecker chk(model, f, 0.1);
   PlannerOptions o;
@@ -116,7 +117,7 @@ TEST(CcSearch, DiscSweepIsCertifiedAgainstTheExactFootprint) {
   // (sqrt2 x half the floor), and one that fails really met a pose below the margin.
   OccupancyGrid g = test::freeGrid(14, 10);
   test::box(g, 6.5, 4.2, 7.3, 5.0);
-  auto model = VehicleModel::create(cycabDefaults()).value();
+  auto model = test::cycab();
   const auto f = test::field(g);
   const double margin = 0.1;
   const FootprintChecker chk(model, f, margin);

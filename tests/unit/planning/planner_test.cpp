@@ -5,15 +5,10 @@
 #include <gtest/gtest.h>
 
 #include "tests/unit/planning/test_maps.hpp"
+#include "tests/unit/test_vehicle.hpp"
 
 namespace bisnav {
 namespace {
-
-std::shared_ptr<const VehicleModel> cycab() {
-  auto m = VehicleModel::create(cycabDefaults());
-  EXPECT_TRUE(m.ok());
-  return m.value();
-}
 
 // Limits of the speed profile, checked at every sample of the trajectory.
 void expectLimits(const Trajectory& tr, const VehicleModel& model) {
@@ -54,7 +49,7 @@ void expectLimits(const Trajectory& tr, const VehicleModel& model) {
 
 struct Fixture {
   OccupancyGrid grid;
-  std::shared_ptr<const VehicleModel> model = cycab();
+  std::shared_ptr<const VehicleModel> model = test::cycab();
   std::unique_ptr<Planner> planner;
   void make(PlannerOptions o = {}) { planner = std::make_unique<Planner>(model, test::field(grid), o); }
 };

@@ -8,14 +8,10 @@
 #include <cmath>
 #include <vector>
 
+#include "tests/unit/test_vehicle.hpp"
+
 namespace bisnav {
 namespace {
-
-std::shared_ptr<const VehicleModel> cycab() {
-  auto m = VehicleModel::create(cycabDefaults());
-  EXPECT_TRUE(m.ok());
-  return m.value();
-}
 
 // A straight flat path along x (H), length len, spacing 0.05 m.
 std::vector<FlatPoint> straight(double len, int dir = 1) {
@@ -42,7 +38,7 @@ void expectWithinLimits(const Trajectory& tr, const VehicleLimits& l) {
 }
 
 TEST(SpeedProfile, AMovingStartBeginsAtTheCarsSpeed) {
-  const auto m = cycab();
+  const auto m = test::cycab();
   const VehicleLimits& l = m->params().limits;
   const auto path = straight(20.0);
   for (double v0 : {0.5, 1.0, 1.5}) {
@@ -58,7 +54,7 @@ TEST(SpeedProfile, AMovingStartBeginsAtTheCarsSpeed) {
 }
 
 TEST(SpeedProfile, AtRestOrAgainstTheFirstLegStartsAtRest) {
-  const auto m = cycab();
+  const auto m = test::cycab();
   const VehicleLimits& l = m->params().limits;
   for (double v0 : {0.0, -1.0}) {
     auto tr = timeParameterise(straight(20.0), *m, speedLimitsFrom(l), 0.05, v0);
@@ -76,7 +72,7 @@ TEST(SpeedProfile, AtRestOrAgainstTheFirstLegStartsAtRest) {
 TEST(SpeedProfile, AMovingStartFasterThanTheLegAllowsIsCapped) {
   // A leg too short to stop from 1.5 m/s within it at a_max: the start speed is lowered, never a speed
   // the profile cannot brake from, and the limits hold.
-  const auto m = cycab();
+  const auto m = test::cycab();
   const VehicleLimits& l = m->params().limits;
   auto tr = timeParameterise(straight(0.8), *m, speedLimitsFrom(l), 0.05, 1.5);
   ASSERT_TRUE(tr.ok());
@@ -95,7 +91,7 @@ TEST(SpeedProfile, SlowAndShortMovingStarts) {
   // A nearly stopped car (blocked: 0.5 mm/s) and short legs: the hold's end falls between two path
   // samples; the profile still starts at v0 and keeps the limits (an earlier version failed every such
   // replan with "limits not met", citr_back seed 10).
-  const auto m = cycab();
+  const auto m = test::cycab();
   const VehicleLimits& l = m->params().limits;
   for (double v0 : {0.0005, 0.003, 0.05, 0.3}) {
     for (double len : {0.3, 1.0, 4.0, 20.0}) {

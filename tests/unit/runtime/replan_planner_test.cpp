@@ -9,11 +9,10 @@
 
 #include "navigation/kinematics/vehicle_params.hpp"
 #include "navigation/mapping/distance_field.hpp"
+#include "tests/unit/test_vehicle.hpp"
 
 namespace bisnav {
 namespace {
-
-std::shared_ptr<const VehicleModel> cycab() { return VehicleModel::create(cycabDefaults()).value(); }
 
 OccupancyGrid grid(double w, double h, double res, std::uint8_t fill) {
   OccupancyGrid g;
@@ -41,6 +40,25 @@ std::vector<ScanAt> personAhead(const Pose2& car, float range) {
   return {{s, car}, {s, car}};
 }
 
+// A room (x < 12) and a 2 m wide dead-end lane (x 12..40) the car stands in, facing the end: the goal
+// in the room can only be reached by reversing about 20 m down the lane.
+struct DeadEndLane {
+  OccupancyGrid stored;
+  DistanceField field;
+  PlanRequest req;
+};
+
+DeadEndLane deadEndLane() {
+  DeadEndLane lane;
+  lane.stored = grid(44.0, 16.0, 0.1, OccupancyGrid::kOccupied);
+  setBox(lane.stored, 0.5, 0.5, 12.0, 15.5, OccupancyGrid::kFree);
+  setBox(lane.stored, 12.0, 7.0, 40.0, 9.0, OccupancyGrid::kFree);
+  lane.field = buildDistanceField(lane.stored);
+  lane.req.start = VehicleState{30.05, 8.0, 0.0, 0.0, 0.0};
+  lane.req.goal = Pose2{5.0, 8.0, M_PI};
+  return lane;
+}
+
 PlannerOptions options() {
   PlannerOptions o;
   o.budget_s = 10.0;
@@ -49,7 +67,7 @@ PlannerOptions options() {
 }
 
 TEST(ReplanPlanner, StartInsideThePeopleMarginFallsBackToHalfThenNone) {
-  const auto model = cycab();
+  const auto model = test::cycab();
   OccupancyGrid stored = grid(40.0, 16.0, 0.1, OccupancyGrid::kFree);
   const DistanceField field = buildDistanceField(stored);
   const Pose2 car{5.05, 8.05, 0.0};
@@ -74,16 +92,11 @@ TEST(ReplanPlanner, StartInsideThePeopleMarginFallsBackToHalfThenNone) {
 }
 
 TEST(ReplanPlanner, LongReverseIsRejectedWhenPeopleAreRememberedKeptWhenNobodyIs) {
-  // A room (x < 12) and a 2 m wide dead-end lane (x 12..40) the car stands in, facing the end: the
-  // goal in the room can only be reached by reversing about 20 m down the lane.
-  const auto model = cycab();
-  OccupancyGrid stored = grid(44.0, 16.0, 0.1, OccupancyGrid::kOccupied);
-  setBox(stored, 0.5, 0.5, 12.0, 15.5, OccupancyGrid::kFree);
-  setBox(stored, 12.0, 7.0, 40.0, 9.0, OccupancyGrid::kFree);
-  const DistanceField field = buildDistanceField(stored);
-  PlanRequest req;
-  req.start = VehicleState{30.05, 8.0, 0.0, 0.0, 0.0};
-  req.goal = Pose2{5.0, 8.0, M_PI};
+  const auto model = test::cycab();
+  const DeadEndLane lane = deadEndLane();
+  const OccupancyGrid& stored = lane.stored;
+  const DistanceField& field = lane.field;
+  const PlanRequest& req = lane.req;
   ReplanPolicy policy;
   policy.max_reverse_m = 10.0;
   const ReplanOutcome kept = planReplan(model, stored, field, {}, req, options(), policy, 0);
@@ -107,7 +120,7 @@ TEST(ReplanPlanner, LongReverseIsRejectedWhenPeopleAreRememberedKeptWhenNobodyIs
 TEST(ReplanPlanner, AForwardAlternativeReplacesALongReverse) {
   // Open ground, goal 20 m behind the car facing the same way: the plan of least cost reverses
   // 20 m; with the limit the forward-only plan (a loop) is taken instead, even among people.
-  const auto model = cycab();
+  const auto model = test::cycab();
   OccupancyGrid stored = grid(60.0, 30.0, 0.1, OccupancyGrid::kFree);
   const DistanceField field = buildDistanceField(stored);
   PlanRequest req;
@@ -127,7 +140,7 @@ TEST(ReplanPlanner, ForwardFirstPlansForwardWhileTheReverseGateHolds) {
   // Open ground, goal 4 m straight behind the car facing the same way: the plan of least cost backs up
   // 4 m (within max_reverse_m, so kept); while the runner's reverse gate holds reverse (people near out
   // of the laser's view) that plan could not move, and forward_first takes the forward loop instead.
-  const auto model = cycab();
+  const auto model = test::cycab();
   OccupancyGrid stored = grid(60.0, 30.0, 0.1, OccupancyGrid::kFree);
   const DistanceField field = buildDistanceField(stored);
   PlanRequest req;
@@ -148,16 +161,13 @@ TEST(ReplanPlanner, ForwardFirstPlansForwardWhileTheReverseGateHolds) {
 }
 
 TEST(ReplanPlanner, ForwardFirstFallsBackToTheUsualPolicyWhenNoForwardPlanExists) {
-  // The dead-end lane of the test above: no forward plan; forward_first then plans as before (the
-  // reverse kept within max_reverse_m), without repeating the forward-only search.
-  const auto model = cycab();
-  OccupancyGrid stored = grid(44.0, 16.0, 0.1, OccupancyGrid::kOccupied);
-  setBox(stored, 0.5, 0.5, 12.0, 15.5, OccupancyGrid::kFree);
-  setBox(stored, 12.0, 7.0, 40.0, 9.0, OccupancyGrid::kFree);
-  const DistanceField field = buildDistanceField(stored);
-  PlanRequest req;
-  req.start = VehicleState{30.05, 8.0, 0.0, 0.0, 0.0};
-  req.goal = Pose2{5.0, 8.0, M_PI};
+  // The dead-end lane: no forward plan; forward_first then plans as before (the reverse kept within
+  // max_reverse_m), without repeating the forward-only search.
+  const auto model = test::cycab();
+  const DeadEndLane lane = deadEndLane();
+  const OccupancyGrid& stored = lane.stored;
+  const DistanceField& field = lane.field;
+  const PlanRequest& req = lane.req;
   ReplanPolicy policy;
   policy.max_reverse_m = 1000.0;
   policy.people_margin_m = 0.0;  // one attempt per search (no people here)
@@ -182,7 +192,7 @@ TEST(ReplanPlanner, ForwardFirstPlansThroughMovingPeopleOnTheStoredMapWhenTheyFi
   // A 3 m wide corridor; the recent scans show people standing across it 4 m ahead (the crowd's
   // snapshot). With them as obstacles there is no plan at all; under the reverse gate (forward_first)
   // the forward plan on the stored map alone is taken: the people move, the runner handles them.
-  const auto model = cycab();
+  const auto model = test::cycab();
   OccupancyGrid stored = grid(44.0, 16.0, 0.1, OccupancyGrid::kOccupied);
   setBox(stored, 0.5, 6.5, 43.5, 9.5, OccupancyGrid::kFree);
   const DistanceField field = buildDistanceField(stored);

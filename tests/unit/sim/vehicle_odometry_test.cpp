@@ -7,18 +7,13 @@
 #include "drivers/sim/odometry.hpp"
 #include "drivers/sim/vehicle.hpp"
 #include "navigation/kinematics/vehicle_model.hpp"
+#include "tests/unit/test_vehicle.hpp"
 
 namespace bisnav::sim {
 namespace {
 
-std::shared_ptr<const VehicleModel> cycab() {
-  auto m = VehicleModel::create(cycabDefaults());
-  EXPECT_TRUE(m.ok());
-  return *m;
-}
-
 TEST(SimVehicle, SpeedAndSteeringRespectLimits) {
-  const auto model = cycab();
+  const auto model = test::cycab();
   const auto& lim = model->params().limits;
   SimVehicle car(model, ActuatorConfig{0.0, 0.0, 0.0}, VehicleState{}, 1);
   double prev_v = 0.0, prev_phi = 0.0;
@@ -34,7 +29,7 @@ TEST(SimVehicle, SpeedAndSteeringRespectLimits) {
 }
 
 TEST(SimVehicle, SpeedLagIsFirstOrder) {
-  const auto model = cycab();
+  const auto model = test::cycab();
   SimVehicle car(model, ActuatorConfig{0.5, 0.0, 0.0}, VehicleState{}, 1);
   // 0.2 m/s step: the acceleration limit (0.8 m/s^2) is not reached, so v(t) = 0.2 (1 - e^{-t/tau}).
   for (int k = 0; k < 10; ++k) car.step(Command{0.2, 0.0}, 0.05);
@@ -42,7 +37,7 @@ TEST(SimVehicle, SpeedLagIsFirstOrder) {
 }
 
 TEST(SimOdometry, NoiseStatisticsMatchConfiguration) {
-  const auto model = cycab();
+  const auto model = test::cycab();
   OdometryNoiseConfig cfg;
   cfg.wheel_speed_sigma = 0.03;
   cfg.scale_left = 1.02;
@@ -70,7 +65,7 @@ TEST(SimOdometry, NoiseStatisticsMatchConfiguration) {
 }
 
 TEST(SimOdometry, WheelSpeedsFollowTheKinematics) {
-  const auto model = cycab();
+  const auto model = test::cycab();
   double l, r;
   rearWheelSpeeds(*model, 1.0, 0.3, &l, &r);
   // Symmetric coupling: v_R = v_F, mean of the wheels = v_R; turning left -> left wheel slower.
@@ -83,7 +78,7 @@ TEST(SimOdometry, WheelSpeedsFollowTheKinematics) {
 }
 
 TEST(SimOdometry, NoiseFreeIntegrationTracksTheTruth) {
-  const auto model = cycab();
+  const auto model = test::cycab();
   OdometryNoiseConfig cfg{0.0, 1.0, 1.0, 0.0, 0.0};
   SimOdometry odo(model, cfg, 1);
   SimVehicle car(model, ActuatorConfig{0.0, 0.0, 0.0}, VehicleState{}, 1);
@@ -103,7 +98,7 @@ TEST(SimOdometry, NoiseFreeIntegrationTracksTheTruth) {
 }
 
 TEST(SimOdometry, ReadsZeroAtStandstill) {
-  const auto model = cycab();
+  const auto model = test::cycab();
   SimOdometry odo(model, OdometryNoiseConfig{0.05, 1.0, 1.0, 0.0, 0.01}, 3);
   for (int k = 0; k < 100; ++k) odo.measure(0.05 * k, 0.0, 0.1);
   EXPECT_EQ(odo.pose().odom_from_vehicle.x, 0.0);
