@@ -1,5 +1,8 @@
 #include "navigation/kinematics/vehicle_params.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace bisnav {
 
 std::vector<Vec2> VehicleParams::rectangle(double wheelbase, double rear_overhang, double front_overhang,
@@ -19,6 +22,16 @@ VehicleParams cycabDefaults() {
   p.footprint = VehicleParams::rectangle(1.2, 0.35, 0.35, 1.2);
   p.vehicle_from_laser = Pose2{1.55, 0.0, 0.0};
   return p;
+}
+
+FootprintBox FootprintBox::of(const std::vector<Vec2>& polygon) {
+  FootprintBox b;
+  for (const Vec2& c : polygon) {
+    b.x_min = std::min(b.x_min, c.x());
+    b.x_max = std::max(b.x_max, c.x());
+    b.half_width = std::max(b.half_width, std::fabs(c.y()));
+  }
+  return b;
 }
 
 }  // namespace bisnav

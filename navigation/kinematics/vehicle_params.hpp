@@ -40,6 +40,14 @@ struct VehicleParams {
   static std::vector<Vec2> rectangle(double wheelbase, double rear_overhang, double front_overhang, double width);
 };
 
+// The footprint's bounding box in the frame of R (m): x from x_min (rear, <= 0) to x_max (front),
+// |y| <= half_width. The one definition of the car's extents used by the runtime guards (blind zone,
+// governor, crowd creep) and the replan obstacle grid.
+struct FootprintBox {
+  double x_min = 0.0, x_max = 0.0, half_width = 0.0;
+  static FootprintBox of(const std::vector<Vec2>& polygon);
+};
+
 // The default CyCab-class car (L = 1.2 m, 1.9 m x 1.2 m, symmetric steering k = -1).
 VehicleParams cycabDefaults();
 

@@ -75,32 +75,12 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
       selector_(options.selector),
       avoidance_(avoidanceFor(options.avoidance, options.limits, options.sectors)),
       tracker_(options.tracker),
-      blind_(options.blind_zone,
-             [&] {
-               double x = 0.0;
-               for (const Vec2& c : model_->params().footprint) x = std::min(x, c.x());
-               return x;
-             }(),
-             [&] {
-               double w = 0.0;
-               for (const Vec2& c : model_->params().footprint) w = std::max(w, std::fabs(c.y()));
-               return w;
-             }()),
-      governor_(options.governor,
-                [&] {
-                  double x = 0.0;
-                  for (const Vec2& c : model_->params().footprint) x = std::max(x, c.x());
-                  return x;
-                }(),
-                blind_.rearX(), blind_.halfWidth()),
+      blind_(options.blind_zone, FootprintBox::of(model_->params().footprint).x_min,
+             FootprintBox::of(model_->params().footprint).half_width),
+      governor_(options.governor, FootprintBox::of(model_->params().footprint).x_max, blind_.rearX(),
+                blind_.halfWidth()),
       seen_free_(options.seen_free),
-      creep_(options.creep, blind_.rearX(),
-             [&] {
-               double x = 0.0;
-               for (const Vec2& c : model_->params().footprint) x = std::max(x, c.x());
-               return x;
-             }(),
-             blind_.halfWidth()),
+      creep_(options.creep, blind_.rearX(), FootprintBox::of(model_->params().footprint).x_max, blind_.halfWidth()),
       monitor_(options.replan),
       limiter_(options.limits, options.speed_servo),
       grid_(avoidance_.makeDisplayGrid()) {
@@ -131,10 +111,26 @@ TickTelemetry MissionRunner::latestTelemetry() const {
   return published_;
 }
 
-int MissionRunner::appendStaticEdges(const Pose2& pose, int count) {
-  if (!static_map_) return count;
+void MissionRunner::setStaticMap(std::shared_ptr<const DistanceField> field) {
+  static_map_ = std::move(field);
+  static_edge_.clear();
+  if (!static_map_) return;
+  // An edge cell: an obstacle cell with a free 4-neighbour (the interior cannot be reached first).
   const DistanceField& f = *static_map_;
   const GridGeometry& g = f.geometry;
+  static_edge_.assign(f.dist.size(), 0);
+  for (int r = 0; r < g.height; ++r)
+    for (int c = 0; c < g.width; ++c) {
+      if (f.dist[g.index(c, r)] > 0.0f) continue;
+      const bool edge = (c > 0 && f.dist[g.index(c - 1, r)] > 0.0f) || (c + 1 < g.width && f.dist[g.index(c + 1, r)] > 0.0f) ||
+                        (r > 0 && f.dist[g.index(c, r - 1)] > 0.0f) || (r + 1 < g.height && f.dist[g.index(c, r + 1)] > 0.0f);
+      static_edge_[g.index(c, r)] = edge ? 1 : 0;
+    }
+}
+
+int MissionRunner::appendStaticEdges(const Pose2& pose, int count) {
+  if (!static_map_) return count;
+  const GridGeometry& g = static_map_->geometry;
   const double reach = 3.5;  // m around R: the footprint (< 2 m from R) swept over the creep's <= 0.6 m
   const int c0 = std::max(0, g.col(pose.x - reach)), c1 = std::min(g.width - 1, g.col(pose.x + reach));
   const int r0 = std::max(0, g.row(pose.y - reach)), r1 = std::min(g.height - 1, g.row(pose.y + reach));
@@ -142,11 +138,7 @@ int MissionRunner::appendStaticEdges(const Pose2& pose, int count) {
   for (int r = r0; r <= r1; ++r)
     for (int c = c0; c <= c1; ++c) {
       if (count >= kNearCapacity) return count;
-      if (f.dist[g.index(c, r)] > 0.0f) continue;
-      // An edge cell: an obstacle cell with a free 4-neighbour (the interior cannot be reached first).
-      const bool edge = (c > 0 && f.dist[g.index(c - 1, r)] > 0.0f) || (c + 1 < g.width && f.dist[g.index(c + 1, r)] > 0.0f) ||
-                        (r > 0 && f.dist[g.index(c, r - 1)] > 0.0f) || (r + 1 < g.height && f.dist[g.index(c, r + 1)] > 0.0f);
-      if (edge) near_vehicle_[static_cast<std::size_t>(count++)] = vehicle_from_map * g.cellCentre(c, r);
+      if (static_edge_[g.index(c, r)] != 0) near_vehicle_[static_cast<std::size_t>(count++)] = vehicle_from_map * g.cellCentre(c, r);
     }
   return count;
 }
@@ -403,6 +395,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
         if (gc.v >= opt_.avoidance_stop_speed) {
           avoided = {gc.v, phi};
           tel_.creep = true;
+          tel_.stop_band = false;  // the creep overrides the band's zero
           tel_.governor_cap = gc.limited ? gc.cap : 1e9;
         }
       }

@@ -193,8 +193,9 @@ class MissionRunner {
     governor_.setUseVelocity(on);
   }
   // The static map the plans are made on (navigation/avoidance/static_relief.hpp): returns it explains
-  // enter the avoidance relieved. nullptr (default) = every return raw. Control thread, before ticking.
-  void setStaticMap(std::shared_ptr<const DistanceField> field) { static_map_ = std::move(field); }
+  // enter the avoidance relieved. nullptr (default) = every return raw. Control thread, before ticking
+  // (allocates: the map's obstacle-edge mask for the crowd creep's sweep is computed here, once).
+  void setStaticMap(std::shared_ptr<const DistanceField> field);
   // With the static map, tracks are unmapped returns only (pedestrians); without it the ends of parked
   // cars are tracks too, so the crowd creep, the governor's side check, the longer "blocked" wait among
   // people and forward_first replans are off (bisnavd sets the map with control.static_relief, the default).
@@ -209,9 +210,10 @@ class MissionRunner {
  private:
   Command stopCommand(StopReason r, double dt);
   GovernorTurn turnOf(double phi) const;
-  // Appends the stored map's obstacle-edge cells within 3.5 m of R (R frame) to near_vehicle_ after
-  // `count` points (capacity-bounded, no allocation); returns the new count. The creep's sweep uses them.
-  int appendStaticEdges(const Pose2& pose, int count);  // the governor's side check for front steering phi
+  // Appends the stored map's obstacle-edge cells (static_edge_) within 3.5 m of R (R frame) to
+  // near_vehicle_ after `count` points (capacity-bounded, no allocation); returns the new count. The
+  // creep's sweep uses them.
+  int appendStaticEdges(const Pose2& pose, int count);
 
   std::shared_ptr<const VehicleModel> model_;
   std::unique_ptr<Localiser> localiser_;
@@ -240,6 +242,7 @@ class MissionRunner {
   TickTelemetry tel_;
 
   std::shared_ptr<const DistanceField> static_map_;
+  std::vector<std::uint8_t> static_edge_;  // per cell of static_map_: 1 = an obstacle cell with a free 4-neighbour
   StaticReliefStats relief_stats_;
   double unmapped_near_m_ = 0.0;       // m, nearest unexplained return of the last scan (0 = none known yet / blinded)
   LaserScan unmapped_scan_;           // the scan without the returns the static map explains (tracker input)

@@ -28,16 +28,6 @@ void RecentScans::clear() {
   n_ = 0;
 }
 
-FootprintBox FootprintBox::of(const std::vector<Vec2>& polygon) {
-  FootprintBox b;
-  for (const Vec2& c : polygon) {
-    b.x_min = std::min(b.x_min, c.x());
-    b.x_max = std::max(b.x_max, c.x());
-    b.half_width = std::max(b.half_width, std::fabs(c.y()));
-  }
-  return b;
-}
-
 OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans,
                                   const FootprintBox& footprint, const std::vector<Pose2>& keep_clear,
                                   const RecentObstacleOptions& o, const DistanceField* stored_field) {

@@ -27,6 +27,7 @@
 #include "navigation/core/grid.hpp"
 #include "navigation/core/laser_scan.hpp"
 #include "navigation/core/pose2.hpp"
+#include "navigation/kinematics/vehicle_params.hpp"
 #include "server/runtime/thread_priority.hpp"
 
 namespace bisnav {
@@ -47,13 +48,6 @@ class RecentScans {
   mutable PiMutex mu_;
   std::array<ScanAt, kCapacity> ring_{};
   std::size_t n_ = 0;
-};
-
-// The footprint's bounding box in the frame of R (m): x from x_min (rear, < 0) to x_max (front),
-// |y| <= half_width.
-struct FootprintBox {
-  double x_min = 0.0, x_max = 0.0, half_width = 0.0;
-  static FootprintBox of(const std::vector<Vec2>& polygon);
 };
 
 struct RecentObstacleOptions {

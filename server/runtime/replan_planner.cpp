@@ -31,13 +31,19 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   const double full = std::max(0.0, policy.people_margin_m);
   std::vector<double> margins{full};
   if (full > 0.0) margins.insert(margins.end(), {0.5 * full, 0.0});
+  // The obstacle grid of each people margin, built once (forward_first searches the margins twice).
+  std::vector<std::shared_ptr<const DistanceField>> fields(margins.size());
   // The people-margin sequence (and the no-safety-margin retry of an invalid start) with `base`.
   const auto search = [&](const PlannerOptions& base) {
-    for (const double margin : margins) {
-      RecentObstacleOptions ro = policy.obstacles;
-      ro.live_margin_m = margin;
-      field = std::make_shared<const DistanceField>(
-          buildDistanceField(withRecentObstacles(stored, scans, box, keep_clear, ro, &stored_field)));
+    for (std::size_t i = 0; i < margins.size(); ++i) {
+      const double margin = margins[i];
+      if (!fields[i]) {
+        RecentObstacleOptions ro = policy.obstacles;
+        ro.live_margin_m = margin;
+        fields[i] = std::make_shared<const DistanceField>(
+            buildDistanceField(withRecentObstacles(stored, scans, box, keep_clear, ro, &stored_field)));
+      }
+      field = fields[i];
       out.result = attempt(field, base, margin);
       out.people_margin_m = margin;
       if (out.result.status == PlanStatus::kInvalidStart && margin <= 0.0 && base.safety_margin_m > 0.0) {
