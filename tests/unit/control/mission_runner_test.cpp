@@ -275,9 +275,12 @@ TEST(MissionRunner, AReplanWhileDrivingHandsOverWithoutSlowingDown) {
 // follows him at the creep speed, held off by the pedestrian governor / the swept footprint.
 struct FollowResult {
   double travelled = 0.0, min_gap = 1e9;
+  double max_front_x = -1e9;  // m, the front bumper's furthest x (map frame)
   bool crept = false;
 };
-FollowResult followAWalker(bool creep, double walk_speed, double side_y) {
+// stored_box_x: a 0.3 m deep obstacle across the lane at x = stored_box_x in the STORED map only (the
+// laser does not see it: a parked car where the front laser does not look).
+FollowResult followAWalker(bool creep, double walk_speed, double side_y, double stored_box_x = 1e6) {
   Rig rig;
   rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.0), 0.0, 0.0, 0.0);
   rig.side_y = side_y;
@@ -292,6 +295,12 @@ FollowResult followAWalker(bool creep, double walk_speed, double side_y) {
   empty.geometry.width = 800;
   empty.geometry.height = 200;
   empty.cells.assign(empty.geometry.cells(), OccupancyGrid::kFree);
+  for (int r = 0; r < empty.geometry.height; ++r)
+    for (int c = 0; c < empty.geometry.width; ++c) {
+      const Vec2 p = empty.geometry.cellCentre(c, r);
+      if (p.x() >= stored_box_x && p.x() <= stored_box_x + 0.3 && std::fabs(p.y()) <= 0.8)
+        empty.cells[empty.geometry.index(c, r)] = OccupancyGrid::kOccupied;
+    }
   runner.setStaticMap(std::make_shared<const DistanceField>(buildDistanceField(empty)));
   runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 40.0, 1.5)));
   FollowResult r;
@@ -307,6 +316,7 @@ FollowResult followAWalker(bool creep, double walk_speed, double side_y) {
     const Vec2 p = rig.truth.pose().inverse() * rig.obstacle;  // R frame
     const double dx = std::max({0.0, p.x() - 1.55, -0.35 - p.x()}), dy = std::max(0.0, std::fabs(p.y()) - 0.6);
     r.min_gap = std::min(r.min_gap, std::hypot(dx, dy) - 0.3);
+    r.max_front_x = std::max(r.max_front_x, (rig.truth.pose() * Vec2(1.55, 0.0)).x());
   }
   r.travelled = rig.truth.x - x0;
   return r;
@@ -321,6 +331,19 @@ TEST(MissionRunner, FollowsASlowPedestrianItCannotPassInsteadOfStandingBehindHim
   EXPECT_TRUE(with.crept);
   EXPECT_GT(with.travelled, without.travelled + 2.0);
   EXPECT_GT(with.min_gap, 0.3);
+}
+
+// The creep's sweep checks the stored map's obstacle edges too (MissionRunner::appendStaticEdges): an
+// obstacle of the stored map the laser does not see stops the creep before it. Without that check the
+// car crept through it (measured: its front bumper reached x = 8.7 m).
+TEST(MissionRunner, TheCreepStopsBeforeAStoredObstacleTheLaserDoesNotSee) {
+  const double box_x = 3.5;  // between the car (front bumper at 1.55 m) and the walker (from 4.5 m)
+  const FollowResult r = followAWalker(true, 0.25, 1.2, box_x);
+  std::printf("creep with a stored obstacle at x = %.1f m: travelled %.2f m, front bumper reached x = %.2f m\n", box_x,
+              r.travelled, r.max_front_x);
+  EXPECT_TRUE(r.crept);
+  EXPECT_GT(r.travelled, 1.0);
+  EXPECT_LT(r.max_front_x, box_x);
 }
 
 TEST(MissionRunner, NoHeapAllocationInTheTickAfterStartUp) {
