@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -69,6 +70,19 @@ ExtractedLandmark toVehicle(const LaserScan& s, const Vec2& c_laser, const Eigen
   lm.fit_rms = rms;
   lm.kind = kind;
   return lm;
+}
+
+// An empty result with the scan's beam counts; an error when no beam is valid.
+Result<ExtractionResult> withBeamCounts(const LaserScan& scan) {
+  ExtractionResult out;
+  out.stats.beams = scan.size();
+  out.stats.valid_beams = countValid(scan);
+  if (out.stats.valid_beams == 0) {
+    return makeError(ErrorCode::kInvalidArgument,
+                     "scan has zero valid beams (" + std::to_string(scan.size()) +
+                         " beams, all NaN or outside [range_min, range_max])");
+  }
+  return out;
 }
 
 }  // namespace
@@ -170,14 +184,9 @@ Result<ExtractionResult> extractReflectors(const LaserScan& scan, const Extracto
                          std::to_string(scan.intensities.size()) + " intensities for " +
                          std::to_string(scan.ranges.size()) + " ranges");
   }
-  ExtractionResult out;
-  out.stats.beams = scan.size();
-  out.stats.valid_beams = countValid(scan);
-  if (out.stats.valid_beams == 0) {
-    return makeError(ErrorCode::kInvalidArgument,
-                     "scan has zero valid beams (" + std::to_string(scan.size()) +
-                         " beams, all NaN or outside [range_min, range_max])");
-  }
+  Result<ExtractionResult> counted = withBeamCounts(scan);
+  if (!counted.ok()) return counted;
+  ExtractionResult out = std::move(counted.value());
   auto bright = [&](std::size_t i) {
     return scan.valid(i) && std::isfinite(scan.intensities[i]) && scan.intensities[i] >= opt.intensity_threshold;
   };
@@ -231,14 +240,9 @@ Result<ExtractionResult> extractReflectors(const LaserScan& scan, const Extracto
 }
 
 Result<ExtractionResult> extractPoles(const LaserScan& scan, const ExtractorOptions& opt) {
-  ExtractionResult out;
-  out.stats.beams = scan.size();
-  out.stats.valid_beams = countValid(scan);
-  if (out.stats.valid_beams == 0) {
-    return makeError(ErrorCode::kInvalidArgument,
-                     "scan has zero valid beams (" + std::to_string(scan.size()) +
-                         " beams, all NaN or outside [range_min, range_max])");
-  }
+  Result<ExtractionResult> counted = withBeamCounts(scan);
+  if (!counted.ok()) return counted;
+  ExtractionResult out = std::move(counted.value());
   std::vector<Cluster> clusters;
   for (std::size_t i = 0; i < scan.size(); ++i) {
     if (!scan.valid(i)) continue;
