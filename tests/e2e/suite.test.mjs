@@ -15,11 +15,14 @@ const kOp = { username: 'e2e-operator', password: 'e2e-operator-pass-1', role: '
 const kViewer = { username: 'e2e-viewer', password: 'e2e-viewer-pass-1', role: 'viewer' };
 const kMapName = `e2e-map-${process.pid}`;
 // The interference of config/scenarios/e2e_carpark_crowd.yaml (pedestrians.scripted): a group
-// waiting in an empty parking slot at x = 27.9 lines up across lane 1 when the car's footprint comes
-// within 5 m of (27.9, 9.5), but not before simulated time kArmT. The mapping drive passes there
-// earlier (forward to R.x >= kMapFarX, then in reverse back to R.x <= kMapEndX), so the map is known
-// far enough past the group, and the first mission drives forward through it after kArmT.
-const kPedTrigger = { x: 27.9, y: 9.5, within: 5.0 };
+// waiting in an empty parking slot at x = 27.9 walks out when the car's footprint comes within 11 m of
+// (27.9, 9.5), but not before simulated time kArmT, and stands for 30 s as a slanted wall across the
+// south and middle of lane 1 (y 6.5 .. 10.6, the end nearer to the car on its right), leaving only the
+// north side free: the avoidance swerves the rolling car out of the flat law's domain (heading > 15°)
+// every run (docs/ui.md). The mapping drive passes there earlier (forward to R.x >= kMapFarX, then in
+// reverse back to R.x <= kMapEndX), so the map is known far enough past the group, and the first
+// mission drives forward into it after kArmT.
+const kPedTrigger = { x: 27.9, y: 9.5, within: 11.0 };
 const kArmT = 120; // s, the scenario's trigger.not_before
 const kMapFarX = 33; // m, R.x where the mapping drive turns back (reverse)
 const kMapEndX = 16; // m, R.x where it ends
@@ -369,7 +372,9 @@ step('start with confirmation', ['validate'], async () => {
     const rec = () => {
       if (el.dataset.mode === last) return;
       last = el.dataset.mode;
-      window.__modes.push({ mode: last, reason: document.getElementById('mode-reason')?.textContent ?? '', at: performance.now() });
+      const tel = window.bisnav.store.state.telemetry;
+      window.__modes.push({ mode: last, reason: document.getElementById('mode-reason')?.textContent ?? '', at: performance.now(),
+        t: tel?.t ?? null, pose: tel?.pose ?? null });
     };
     rec();
     new MutationObserver(rec).observe(el, { attributes: true, attributeFilter: ['data-mode'] });
@@ -436,12 +441,16 @@ async function timelinePixels(page) {
 
 step('mode indicator changes when pedestrians interfere', ['start with confirmation'], async () => {
   const { page } = op;
-  // The scenario's group walks out of its parking slot and lines up across the lane in front of the
-  // car: the car brakes (avoidance), the nominal point runs on and the selector leaves the flat law.
-  // Wanted: a switch to TTB / frozen nominal shown by the indicator AFTER the group entered the lane.
+  // The scenario's group stands as a slanted wall across the lane with a gap on the north side only
+  // (config/scenarios/e2e_carpark_crowd.yaml): the avoidance swerves the rolling car to the left, its
+  // heading leaves the flat law's validity domain and the selector hands over to the TTB (later frozen
+  // nominal when the wall holds it). Required, every run: the indicator shows the flat law first, then,
+  // AFTER the group entered the lane, TTB or frozen nominal with the reason in words, and the timeline
+  // band has the TTB / frozen segment next to the flat one.
   const events = [];
   let pedAt = null;
-  const interfered = () => pedAt !== null && events.some((e) => (e.mode === 'ttb' || e.mode === 'frozen') && e.at >= pedAt);
+  const isSwitch = (e) => e.mode === 'ttb' || e.mode === 'frozen';
+  const interfered = () => pedAt !== null && events.some((e) => isSwitch(e) && e.at >= pedAt);
   await watchExecution(page, async (st) => {
     const got = await page.evaluate(() => ({ ev: window.__modes.splice(0), ped: window.__pedInLaneAt }));
     events.push(...got.ev);
@@ -450,26 +459,26 @@ step('mode indicator changes when pedestrians interfere', ['start with confirmat
   }, 150000, 'mode change');
   for (const e of events) modesSeen.add(e.mode);
   const after = events.filter((e) => pedAt !== null && e.at >= pedAt);
-  for (const e of after) if (e.mode === 'ttb' || e.mode === 'frozen') switchReasons.add(`${e.mode}: ${e.reason}`);
+  for (const e of after) if (isSwitch(e)) switchReasons.add(`${e.mode}: ${e.reason}`);
   await page.waitForTimeout(300); // one more telemetry frame on the band before the screenshot
   await shot(page, 'mode-change');
-  const fmt = (l) => l.map((e) => `${e.mode}${e.reason ? ` (${e.reason})` : ''}`).join(' -> ');
+  const where = (e) => (e.pose ? ` at t = ${e.t?.toFixed(1)} s, (${e.pose.x.toFixed(2)}, ${e.pose.y.toFixed(2)}, ${((e.pose.theta * 180) / Math.PI).toFixed(0)}°)` : '');
+  const fmt = (l) => l.map((e) => `${e.mode}${e.reason ? ` (${e.reason})` : ''}${where(e)}`).join(' -> ');
   console.log(`# modes shown: ${fmt(events)}; the group entered the lane: ${pedAt !== null}; after that: ${fmt(after) || 'none'}`);
-  assert.ok(modesSeen.has('flat'), `the indicator showed the flat law during execution (${fmt(events)})`);
+  // The indicator's first law during execution is the flat law (a fresh trajectory starts in its domain).
+  const laws = events.filter((e) => ['flat', 'ttb', 'frozen'].includes(e.mode));
+  assert.equal(laws[0]?.mode, 'flat', `the indicator showed the flat law first (${fmt(events)})`);
   assert.ok(pedAt !== null, 'the scenario\'s pedestrians walked into the lane (seen in the UI\'s telemetry)');
+  const firstSwitch = events.findIndex((e) => isSwitch(e) && e.at >= pedAt);
+  assert.ok(firstSwitch > 0, `the indicator switched to TTB / frozen nominal after the pedestrians entered the lane (modes: ${fmt(events)})`);
+  assert.ok(events.slice(0, firstSwitch).some((e) => e.mode === 'flat'), `flat was shown before the switch (${fmt(events)})`);
+  // The reason of the switch is shown next to the mode, in words.
+  assert.ok([...switchReasons].some((r) => /:\s*\S/.test(r)), `a reason is shown with the switch (${[...switchReasons].join(' | ')})`);
+  // The timeline band (canvas) has a TTB / frozen segment next to the flat one.
   const px = await timelinePixels(page);
+  console.log(`# timeline band pixels: ${JSON.stringify(px)}`);
+  assert.ok(px.ttb + px.frozen > 0, `the timeline band shows a TTB / frozen segment (pixels ${JSON.stringify(px)})`);
   assert.ok(px.flat > 0, `the timeline band shows the flat segment (pixels ${JSON.stringify(px)})`);
-  // Since session 6 the car may wait for the group in flat mode (flat-mode time control holds the
-  // reference back while the avoidance brakes; no full-lock swerve at standstill) and never leave the
-  // flat law's domain: then there is no switch to show (docs/ui.md; the TTB / frozen rendering itself is
-  // covered by web/test/decode.test.ts). When the selector does leave it, the indicator must show it
-  // with its reason and the timeline band must have the segment.
-  if (interfered()) {
-    assert.ok([...switchReasons].some((r) => /:\s*\S/.test(r)), `a reason is shown with the switch (${[...switchReasons].join(' | ')})`);
-    assert.ok(px.ttb + px.frozen > 0, `the timeline band shows a TTB / frozen segment (pixels ${JSON.stringify(px)})`);
-  } else {
-    console.log('# no TTB / frozen switch this run: the car waited for the group within the flat law\'s domain');
-  }
 }, 170000);
 
 step('arrive', ['start with confirmation'], async () => {
