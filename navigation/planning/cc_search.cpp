@@ -230,7 +230,9 @@ CcSearchResult ccSearch(const LocalPlanner& lp, const DistanceField& field, cons
     if (!std::isfinite(hh)) return kInf;
     FlatConfig a = q, b = goal;
     a.kappa = b.kappa = 0.0;
-    return std::max(hh, wordLength(rsWord(a, b, rs_rho)));
+    // Forward-only: the Dubins length (the RS one ignores the turn-around a car that cannot reverse
+    // must drive, so the search floods everything nearer in RS length before it finds one).
+    return std::max(hh, wordLength(o.allow_reverse ? rsWord(a, b, rs_rho) : dubinsWord(a, b, rs_rho)));
   };
   const int half = std::max(1, o.kappa_levels / 2);
   std::vector<double> targets;

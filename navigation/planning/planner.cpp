@@ -186,7 +186,9 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   auto connect = [&](const FlatConfig& a, const FlatConfig& b, double max_cost) -> std::vector<FlatPoint> {
     FlatConfig a0 = a, b0 = b;
     a0.kappa = b0.kappa = 0.0;
-    const std::vector<CurvatureSegment> word = planning_internal::rsWord(a0, b0, rho);
+    // Forward-only: the shortest forward word (Dubins); the shortest RS word would mostly reverse.
+    const std::vector<CurvatureSegment> word =
+        options_.allow_reverse ? planning_internal::rsWord(a0, b0, rho) : planning_internal::dubinsWord(a0, b0, rho);
     if (!options_.allow_reverse)
       for (const CurvatureSegment& c : word) if (c.dir < 0) return {};
     // Cost floors (smoothing only): the realisation costs at least its word (length, reverse,

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "navigation/core/angle.hpp"
 
 namespace ob = ompl::base;
 
@@ -44,6 +47,78 @@ std::vector<CurvatureSegment> rsWord(const FlatConfig& a, const FlatConfig& b, d
   space->freeState(s);
   space->freeState(t);
   return w;
+}
+
+std::vector<CurvatureSegment> dubinsWord(const FlatConfig& a, const FlatConfig& b, double rho) {
+  // The six Dubins words in normalised form (A. Walker's formulation of Shkel & Lumelsky 2001), written
+  // out rather than taken from OMPL: OMPL 1.5's DubinsStateSpace asserts on its own rounding for
+  // distances of tens of turning radii (dubinsLSR: "fabs(p * sin(alpha + t) ...) < 2 * DUBINS_EPS"
+  // aborted a plan from lane 1 to lane 2 of the car park). Each candidate is integrated and kept only
+  // when it ends at b, so a numerically poor candidate is dropped, never returned.
+  const double two_pi = 2.0 * kPi;
+  auto mod2pi = [&](double x) { return x - two_pi * std::floor(x / two_pi); };
+  const double dx = (b.x - a.x) / rho, dy = (b.y - a.y) / rho, d = std::hypot(dx, dy);
+  const double th = d > 1e-12 ? std::atan2(dy, dx) : 0.0;
+  const double al = mod2pi(a.tau - th), be = mod2pi(b.tau - th);
+  const double sa = std::sin(al), sb = std::sin(be), ca = std::cos(al), cb = std::cos(be), cab = std::cos(al - be);
+  const double kl = 1.0 / rho, kr = -1.0 / rho;
+  struct Cand { double k[3]; double l[3]; bool ok; };
+  std::vector<Cand> cands;
+  {  // LSL
+    const double psq = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sa - sb);
+    const double t1 = std::atan2(cb - ca, d + sa - sb);
+    cands.push_back({{kl, 0.0, kl}, {mod2pi(t1 - al), std::sqrt(std::max(psq, 0.0)), mod2pi(be - t1)}, psq >= 0.0});
+  }
+  {  // RSR
+    const double psq = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sb - sa);
+    const double t1 = std::atan2(ca - cb, d - sa + sb);
+    cands.push_back({{kr, 0.0, kr}, {mod2pi(al - t1), std::sqrt(std::max(psq, 0.0)), mod2pi(t1 - be)}, psq >= 0.0});
+  }
+  {  // LSR
+    const double psq = -2.0 + d * d + 2.0 * cab + 2.0 * d * (sa + sb);
+    const double p = std::sqrt(std::max(psq, 0.0));
+    const double t0 = std::atan2(-ca - cb, d + sa + sb) - std::atan2(-2.0, p);
+    cands.push_back({{kl, 0.0, kr}, {mod2pi(t0 - al), p, mod2pi(t0 - be)}, psq >= 0.0});
+  }
+  {  // RSL
+    const double psq = -2.0 + d * d + 2.0 * cab - 2.0 * d * (sa + sb);
+    const double p = std::sqrt(std::max(psq, 0.0));
+    const double t0 = std::atan2(ca + cb, d - sa - sb) - std::atan2(2.0, p);
+    cands.push_back({{kr, 0.0, kl}, {mod2pi(al - t0), p, mod2pi(be - t0)}, psq >= 0.0});
+  }
+  {  // RLR
+    const double c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sa - sb)) / 8.0;
+    const double ph = std::atan2(ca - cb, d - sa + sb);
+    const double p = mod2pi(two_pi - std::acos(std::clamp(c, -1.0, 1.0)));
+    const double t = mod2pi(al - ph + mod2pi(0.5 * p));
+    cands.push_back({{kr, kl, kr}, {t, p, mod2pi(al - be - t + mod2pi(p))}, std::abs(c) <= 1.0});
+  }
+  {  // LRL
+    const double c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sb - sa)) / 8.0;
+    const double ph = std::atan2(ca - cb, d + sa - sb);
+    const double p = mod2pi(two_pi - std::acos(std::clamp(c, -1.0, 1.0)));
+    const double t = mod2pi(-al - ph + 0.5 * p);
+    cands.push_back({{kl, kr, kl}, {t, p, mod2pi(be - al - t + mod2pi(p))}, std::abs(c) <= 1.0});
+  }
+  std::vector<CurvatureSegment> best;
+  double best_len = std::numeric_limits<double>::infinity();
+  const double tol = 1e-6 * std::max(1.0, rho * d);
+  for (const Cand& c : cands) {
+    if (!c.ok) continue;
+    std::vector<CurvatureSegment> w;
+    double len = 0.0;
+    for (int k = 0; k < 3; ++k)
+      if (c.l[k] * rho > 1e-12) {
+        w.push_back({c.k[k], c.l[k] * rho, 1});
+        len += c.l[k] * rho;
+      }
+    if (!(len < best_len)) continue;
+    const FlatConfig e = alongWord(a, w, len + 1.0);
+    if (std::hypot(e.x - b.x, e.y - b.y) > tol || std::abs(angleDiff(e.tau, b.tau)) > 1e-6) continue;
+    best = std::move(w);
+    best_len = len;
+  }
+  return best;
 }
 
 double wordLength(const std::vector<CurvatureSegment>& word) {

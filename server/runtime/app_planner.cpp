@@ -194,6 +194,7 @@ void AppImpl::runReplan(const ReplanRequest& request) {
     ReplanPolicy policy;
     policy.people_margin_m = cfg_.replan_people_margin_m;
     policy.max_reverse_m = cfg_.replan_max_reverse_m;
+    policy.forward_search_iterations = cfg_.replan_forward_search_iterations;
     const TickTelemetry now_tel = runner->latestTelemetry();
     // The runner's reverse gate holds reverse now, and its tracks are pedestrians (MissionRunner::hasStaticMap).
     policy.forward_first = runner->hasStaticMap() && now_tel.out_of_view_near > 0;

@@ -45,6 +45,7 @@ struct AutoConfig {
   double speed_lag_s = 0.0;  // identified speed-servo time constant (flat law speed lead, FlatLawOptions::speed_lead_s)
   double kappa_margin = 0.98;  // the planner default; lower = steering authority left for the feedback
   double max_reverse_m = 10.0;  // a replan reversing farther is tried again forward-only (front laser only)
+  long forward_search_iterations = 200000;  // forward_first's stored-map forward search (replan_planner.hpp)
   double people_margin_m = 1.0;  // replans keep unexplained (live) obstacles this far (replan_planner.hpp)
   double flat_pos = 1.0, flat_head = rad(15.0);
 };
@@ -381,6 +382,7 @@ class AutonomousDriver final : public ScenarioDriver {
     ReplanPolicy policy;
     policy.people_margin_m = cfg_.people_margin_m;
     policy.max_reverse_m = cfg_.max_reverse_m;
+    policy.forward_search_iterations = cfg_.forward_search_iterations;
     const int remembered = runner_ ? runner_->latestTelemetry().remembered_tracks : 0;
     policy.forward_first = runner_ && runner_->hasStaticMap() && runner_->latestTelemetry().out_of_view_near > 0;
     const ReplanOutcome out = planReplan(model_, map_.obstacles, *field_, recent_scans_.snapshot(), pr, plannerOptions(),
@@ -390,7 +392,7 @@ class AutonomousDriver final : public ScenarioDriver {
     for (const ReplanAttempt& a : out.attempts)
       attempts.push_back({{"people_margin_m", a.people_margin_m}, {"safety_margin_m", a.safety_margin_m},
                           {"forward_only", a.forward_only}, {"stored_only", a.stored_only},
-                          {"status", std::string(planStatusName(a.status))}});
+                          {"status", std::string(planStatusName(a.status))}, {"message", a.message}});
     nlohmann::json info = {{"t", req.t}, {"reason", std::string(replanReasonName(req.reason))},
                            {"reverse_m", out.reverse_m}, {"forward_only", out.forward_only},
                            {"forward_first", policy.forward_first}, {"stored_only", out.stored_only},
@@ -499,9 +501,10 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
     }
     if (auto p = b.optional("planner")) {
       p->rejectUnknown({"budget_s", "safety_margin", "attempts", "replan_latency_s", "kappa_margin", "max_reverse_m",
-                        "people_margin_m"});
+                        "people_margin_m", "forward_search_iterations"});
       cfg.max_reverse_m = p->number("max_reverse_m", 10.0, 0.0, 1000.0);
       cfg.people_margin_m = p->number("people_margin_m", 1.0, 0.0, 3.0);
+      cfg.forward_search_iterations = p->integer("forward_search_iterations", 200000, 1000, 5000000);
       cfg.kappa_margin = p->number("kappa_margin", 0.98, 0.3, 0.98);
       cfg.budget_s = p->number("budget_s", 5.0, 0.05, 120.0);
       cfg.safety_margin = p->number("safety_margin", 0.15, 0.0, 2.0);

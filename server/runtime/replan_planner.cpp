@@ -62,9 +62,11 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
     // stored map alone. The people move; the avoidance, the governor and the creep handle them on the way,
     // while a plan that starts in reverse could not move at all under the gate.
     const auto stored_only = std::make_shared<const DistanceField>(stored_field);
-    out.result = attempt(stored_only, fo, -1.0);
-    if (out.result.status == PlanStatus::kInvalidStart && fo.safety_margin_m > 0.0) {
-      PlannerOptions no_margin = fo;
+    PlannerOptions fs = fo;
+    fs.search_iterations = std::max(fo.search_iterations, policy.forward_search_iterations);
+    out.result = attempt(stored_only, fs, -1.0);
+    if (out.result.status == PlanStatus::kInvalidStart && fs.safety_margin_m > 0.0) {
+      PlannerOptions no_margin = fs;
       no_margin.safety_margin_m = 0.0;
       out.result = attempt(stored_only, no_margin, -1.0);
     }

@@ -41,6 +41,13 @@ struct ReplanPolicy {
   // A plan that starts in reverse would stand still under the gate until "blocked" fires again
   // (students001 / aggressive seed 1: 47-61 s of 240 s stood with a reverse command the gate zeroed).
   bool forward_first = false;
+  // Expansion budget (PlannerOptions::search_iterations, at least) of forward_first's forward-only search
+  // on the stored map alone. A forward way out of a lane is a loop round an aisle or a U-turn further on,
+  // 40-80 m of 0.48-1.44 m primitives; with the planner's default 20000 the Dubins-guided search found 2 of
+  // 10 logged starts in the car park (aggressive / students001), with 200000 all 9 that have one, in
+  // 0.03-1.1 s (the planning time budget stays the hard stop). Scenario key planner.forward_search_iterations,
+  // bisnavd planner.replan.forward_search_iterations.
+  long forward_search_iterations = 200000;
 };
 
 struct ReplanAttempt {

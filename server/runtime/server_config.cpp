@@ -106,7 +106,8 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.planner_nice = p->integer("nice", c.planner_nice, 0, 19);
       if (auto r = p->optional("replan")) {
         r->rejectUnknown({"enabled", "frozen_timeout_s", "blocked_timeout_s", "blocked_people_timeout_s", "deviation_max_m",
-                          "end_timeout_s", "cooldown_s", "people_margin_m", "max_reverse_m"});
+                          "end_timeout_s", "cooldown_s", "people_margin_m", "max_reverse_m",
+                          "forward_search_iterations"});
         auto& o = c.replan;
         c.replan_enabled = r->boolean("enabled", true);
         o.frozen_timeout_s = r->number("frozen_timeout_s", o.frozen_timeout_s, 0.5, 600.0);
@@ -117,6 +118,8 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
         o.cooldown_s = r->number("cooldown_s", o.cooldown_s, 0.5, 600.0);
         c.replan_people_margin_m = r->number("people_margin_m", c.replan_people_margin_m, 0.0, 3.0);
         c.replan_max_reverse_m = r->number("max_reverse_m", c.replan_max_reverse_m, 0.0, 1000.0);
+        c.replan_forward_search_iterations =
+            r->integer("forward_search_iterations", static_cast<int>(c.replan_forward_search_iterations), 1000, 5000000);
       }
     }
     if (auto l = b.optional("log")) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "navigation/planning/internal/disc_sweep.hpp"
 #include "navigation/planning/internal/rs_search.hpp"
@@ -161,6 +162,37 @@ TEST(CcSearch, DiscSweepIsCertifiedAgainstTheExactFootprint) {
       }
   EXPECT_GT(passed, 20);
   EXPECT_GT(failed, 20);
+}
+
+
+// The forward-only steering word (Dubins): ends exactly at the target, drives forward only, is never
+// shorter than the RS word (which may reverse), and does not abort on long distances (OMPL 1.5's
+// DubinsStateSpace asserted on its own rounding for a pair tens of radii apart).
+TEST(CcSearch, DubinsWordEndsAtTheTargetForwardOnly) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> pos(-60.0, 60.0), ang(-kPi, kPi);
+  const double rho = 1.84;
+  for (int i = 0; i < 2000; ++i) {
+    FlatConfig a{pos(rng), pos(rng), ang(rng), 0.0}, b{pos(rng), pos(rng), ang(rng), 0.0};
+    if (i % 4 == 0) b = FlatConfig{a.x + 0.3 * std::cos(ang(rng)), a.y + 0.3 * std::sin(ang(rng)), ang(rng), 0.0};  // near pairs
+    const std::vector<CurvatureSegment> w = planning_internal::dubinsWord(a, b, rho);
+    ASSERT_FALSE(w.empty()) << i;
+    for (const CurvatureSegment& s : w) {
+      EXPECT_EQ(s.dir, 1);
+      EXPECT_TRUE(std::abs(s.kappa) < 1e-12 || std::abs(std::abs(s.kappa) - 1.0 / rho) < 1e-12);
+    }
+    const double len = planning_internal::wordLength(w);
+    const FlatConfig e = planning_internal::alongWord(a, w, len);
+    EXPECT_NEAR(e.x, b.x, 1e-5) << i;
+    EXPECT_NEAR(e.y, b.y, 1e-5) << i;
+    EXPECT_NEAR(angleDiff(e.tau, b.tau), 0.0, 1e-6) << i;
+    EXPECT_GE(len, planning_internal::wordLength(planning_internal::rsWord(a, b, rho)) - 1e-6) << i;
+  }
+  // A goal straight behind with the same heading: the RS word just reverses, the forward word must turn
+  // a full circle (at least 2 pi rho).
+  const FlatConfig a{0.0, 0.0, 0.0, 0.0}, b{-5.0, 0.0, 0.0, 0.0};
+  EXPECT_NEAR(planning_internal::wordLength(planning_internal::rsWord(a, b, rho)), 5.0, 1e-9);
+  EXPECT_GE(planning_internal::wordLength(planning_internal::dubinsWord(a, b, rho)), 2.0 * kPi * rho);
 }
 
 }  // namespace

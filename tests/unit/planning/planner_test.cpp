@@ -108,6 +108,44 @@ TEST(Planner, UTurnNeedsCusp) {
   EXPECT_TRUE(reverse);
 }
 
+// Forward-only (the replan among people, replan_planner.hpp forward_first): two 7.5 m lanes joined by a
+// 5.5 m aisle at each end around an 8 m island (a car-park row). The car heads east in the south lane,
+// the goal heads west in the north lane near the west end: the holonomic distance leads west, where a
+// forward-only car would first have to turn round, and the RS distance (which may reverse) is short.
+// Forward ways: turn round in the south lane and take the west aisle (then turn round again), or go east
+// round the island (~75 m). With the RS word as
+// heuristic and steering method the search found no path in the default 20000 expansions (the RS length
+// is short where a forward car must still turn round, and the shortest RS word to the goal mostly reverses,
+// so no goal connection is tried); with the Dubins word it finds one.
+TEST(Planner, ForwardOnlyGoesRoundTheRowToAGoalBehind) {
+  Fixture f;
+  f.grid = test::freeGrid(50, 24, 0.1);
+  test::box(f.grid, 0, 0, 50, 0.5);
+  test::box(f.grid, 0, 23.5, 50, 24);
+  test::box(f.grid, 0, 0, 0.5, 24);
+  test::box(f.grid, 49.5, 0, 50, 24);
+  test::box(f.grid, 6, 8, 44, 16);  // the island
+  PlannerOptions o;
+  o.allow_reverse = false;
+  o.safety_margin_m = 0.15;
+  o.search_iterations = 20000;  // the planner's default
+  f.make(o);
+  PlanRequest rq;
+  rq.start = {10.0, 4.25, 0.0, 0.0, 0.0};
+  rq.goal = {14.0, 19.75, kPi};
+  rq.budget_s = 30.0;
+  const PlanResult r = f.planner->plan(rq);
+  ASSERT_EQ(r.status, PlanStatus::kExact) << r.message;
+  EXPECT_EQ(r.cusps, 0);
+  for (const auto& s : r.trajectory.samples) {
+    EXPECT_GT(s.direction, 0);
+    EXPECT_GE(f.planner->checker().clearance(s.state.pose()), 0.15 - 1e-6);
+  }
+  EXPECT_NEAR(r.trajectory.samples.back().state.x, 14.0, 1e-6);
+  EXPECT_NEAR(angleDiff(r.trajectory.samples.back().state.theta, kPi), 0.0, 1e-6);
+  expectLimits(r.trajectory, *f.model);
+}
+
 // Parallel parking between two parked cars: a gap of 2.2 car lengths (4.2 m for the 1.9 m CyCab),
 // 0.2 m from the kerb.
 TEST(Planner, ParallelParking) {
