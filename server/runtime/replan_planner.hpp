@@ -44,8 +44,8 @@ struct ReplanPolicy {
   // Expansion budget (PlannerOptions::search_iterations, at least) of forward_first's forward-only search
   // on the stored map alone. A forward way out of a lane is a loop round an aisle or a U-turn further on,
   // 40-80 m of 0.48-1.44 m primitives; with the planner's default 20000 the Dubins-guided search found 2 of
-  // 10 logged starts in the car park (aggressive / students001), with 200000 all 9 that have one, in
-  // 0.03-1.1 s (the planning time budget stays the hard stop). Scenario key planner.forward_search_iterations,
+  // 11 logged starts in the car park (aggressive / students001 replans), with 200000 all 10 that have one,
+  // in 0.03-1.1 s (the planning time budget stays the hard stop; docs/execution.md "Session 7: dense"). Scenario key planner.forward_search_iterations,
   // bisnavd planner.replan.forward_search_iterations.
   long forward_search_iterations = 200000;
 };
