@@ -178,6 +178,35 @@ TEST(ReplanPlanner, ForwardFirstFallsBackToTheUsualPolicyWhenNoForwardPlanExists
   EXPECT_FALSE(out.stored_only);
 }
 
+TEST(ReplanPlanner, ForwardFirstSearchesTheStoredMapWithItsOwnExpansionBudget) {
+  // Two lanes round an 8 m island (a car-park row), the goal in the other lane facing the way the car
+  // came: the forward way is a loop. Under the reverse gate the stored-map forward search gets
+  // forward_search_iterations; with the planner's own (small) budget alone it finds none, and the usual
+  // policy's plan (it reverses among remembered people) is not what forward_first is for.
+  const auto model = cycab();
+  OccupancyGrid stored = grid(50.0, 24.0, 0.1, OccupancyGrid::kOccupied);
+  setBox(stored, 0.5, 0.5, 49.5, 23.5, OccupancyGrid::kFree);
+  setBox(stored, 6.0, 8.0, 44.0, 16.0, OccupancyGrid::kOccupied);
+  const DistanceField field = buildDistanceField(stored);
+  PlanRequest req;
+  req.start = VehicleState{10.0, 4.25, 0.0, 0.0, 0.0};
+  req.goal = Pose2{14.0, 19.75, M_PI};
+  PlannerOptions po = options();
+  po.search_iterations = 2000;
+  ReplanPolicy policy;
+  policy.people_margin_m = 0.0;
+  policy.forward_first = true;
+  policy.forward_search_iterations = 2000;
+  const ReplanOutcome small = planReplan(model, stored, field, {}, req, po, policy, 3);
+  EXPECT_FALSE(small.stored_only);
+  policy.forward_search_iterations = 200000;
+  const ReplanOutcome big = planReplan(model, stored, field, {}, req, po, policy, 3);
+  ASSERT_EQ(big.result.status, PlanStatus::kExact) << big.result.message;
+  EXPECT_TRUE(big.forward_only);
+  EXPECT_TRUE(big.stored_only);
+  EXPECT_DOUBLE_EQ(reverseLength(big.result.trajectory), 0.0);
+}
+
 TEST(ReplanPlanner, ForwardFirstPlansThroughMovingPeopleOnTheStoredMapWhenTheyFillTheWay) {
   // A 3 m wide corridor; the recent scans show people standing across it 4 m ahead (the crowd's
   // snapshot). With them as obstacles there is no plan at all; under the reverse gate (forward_first)
