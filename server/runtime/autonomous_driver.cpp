@@ -45,7 +45,7 @@ struct AutoConfig {
   double speed_lag_s = 0.0;  // identified speed-servo time constant (flat law speed lead, FlatLawOptions::speed_lead_s)
   double kappa_margin = 0.98;  // the planner default; lower = steering authority left for the feedback
   double max_reverse_m = 10.0;  // a replan reversing farther is tried again forward-only (front laser only)
-  long forward_search_iterations = 200000;  // forward_first's stored-map forward search (replan_planner.hpp)
+  long forward_search_iterations = 0;  // forward_first's stored-map forward search, 0 = the planner's (replan_planner.hpp)
   double people_margin_m = 1.0;  // replans keep unexplained (live) obstacles this far (replan_planner.hpp)
   double flat_pos = 1.0, flat_head = rad(15.0);
 };
@@ -504,7 +504,7 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
                         "people_margin_m", "forward_search_iterations"});
       cfg.max_reverse_m = p->number("max_reverse_m", 10.0, 0.0, 1000.0);
       cfg.people_margin_m = p->number("people_margin_m", 1.0, 0.0, 3.0);
-      cfg.forward_search_iterations = p->integer("forward_search_iterations", 200000, 1000, 5000000);
+      cfg.forward_search_iterations = p->integer("forward_search_iterations", 0, 0, 5000000);
       cfg.kappa_margin = p->number("kappa_margin", 0.98, 0.3, 0.98);
       cfg.budget_s = p->number("budget_s", 5.0, 0.05, 120.0);
       cfg.safety_margin = p->number("safety_margin", 0.15, 0.0, 2.0);

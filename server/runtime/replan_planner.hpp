@@ -41,13 +41,14 @@ struct ReplanPolicy {
   // A plan that starts in reverse would stand still under the gate until "blocked" fires again
   // (students001 / aggressive seed 1: 47-61 s of 240 s stood with a reverse command the gate zeroed).
   bool forward_first = false;
-  // Expansion budget (PlannerOptions::search_iterations, at least) of forward_first's forward-only search
-  // on the stored map alone. A forward way out of a lane is a loop round an aisle or a U-turn further on,
-  // 40-80 m of 0.48-1.44 m primitives; with the planner's default 20000 the Dubins-guided search found 2 of
-  // 11 logged starts in the car park (aggressive / students001 replans), with 200000 all 10 that have one,
-  // in 0.03-1.1 s (the planning time budget stays the hard stop; docs/execution.md "Session 7: dense"). Scenario key planner.forward_search_iterations,
-  // bisnavd planner.replan.forward_search_iterations.
-  long forward_search_iterations = 200000;
+  // Expansion budget of forward_first's forward-only search on the stored map alone (at least the
+  // planner's PlannerOptions::search_iterations; 0 = just that). A forward way out of a lane is often a
+  // 40-80 m loop round a row: with the planner's 20000 the Dubins-guided search found 2 of 11 logged car-park
+  // starts (aggressive / students001 replans), with 200000 all 10 that have one, in 0.03-1.1 s. Default 0:
+  // with 200000 the car takes those loops through the crowd instead of a short reverse (10 seeds, against
+  // 20000: aggressive 2 -> 6 at fault, citr_front 50 -> 30 % reached; docs/execution.md "Session 7: dense").
+  // Scenario key planner.forward_search_iterations, bisnavd planner.replan.forward_search_iterations.
+  long forward_search_iterations = 0;
 };
 
 struct ReplanAttempt {

@@ -119,7 +119,7 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
         c.replan_people_margin_m = r->number("people_margin_m", c.replan_people_margin_m, 0.0, 3.0);
         c.replan_max_reverse_m = r->number("max_reverse_m", c.replan_max_reverse_m, 0.0, 1000.0);
         c.replan_forward_search_iterations =
-            r->integer("forward_search_iterations", static_cast<int>(c.replan_forward_search_iterations), 1000, 5000000);
+            r->integer("forward_search_iterations", static_cast<int>(c.replan_forward_search_iterations), 0, 5000000);
       }
     }
     if (auto l = b.optional("log")) {

@@ -16,7 +16,7 @@
 //     planner: {budget_s: 2.0, nice: 10,
 //               replan: {enabled: true, frozen_timeout_s: 8, blocked_timeout_s: 5, blocked_people_timeout_s: 15, deviation_max_m: 3,
 //                        end_timeout_s: 2, cooldown_s: 3, people_margin_m: 1.0, max_reverse_m: 10,
-//                        forward_search_iterations: 200000}}
+//                        forward_search_iterations: 0}}
 //     log:     {level: info}
 #include <string>
 #include <vector>
@@ -71,7 +71,7 @@ struct ServerConfig {
   ReplanOptions replan;
   double replan_people_margin_m = 1.0;  // replans keep this from obstacles the stored map does not explain
   double replan_max_reverse_m = 10.0;   // longer reverse driving in a replan: forward-only, see replan_planner.hpp
-  long replan_forward_search_iterations = 200000;  // ReplanPolicy::forward_search_iterations
+  long replan_forward_search_iterations = 0;  // ReplanPolicy::forward_search_iterations (0: the planner's)
   std::string log_level = "info";
 };
 
