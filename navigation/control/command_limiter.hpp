@@ -22,6 +22,19 @@
 // command is then v_p + a_cap dt / (1 - exp(-dt / tau)) (the exact first-order step), never through 0.
 // The cap only ever lowers |v| in the direction of motion: braking is never delayed.
 //
+// Brake lead (session 7, the mirror of the guard for slowing down): the command's own braking ramp
+// (a_brake_max, j_brake_max) filtered by the servo made the car's TRUE deceleration reach the drive's
+// 0.8 m/s^2 only 0.2-0.25 s after an avoidance stop (5 ticks: -0.07, -0.27, -0.52, -0.75, -0.8 m/s^2 from
+// a cut at 1 m/s; citr_front seed 1 t = 76.45 s), while the car drove on at nearly full speed. With the
+// servo model on and a target below the predicted speed v_p, the command is lowered to
+//   max(target, v_p + a_lead dt / (1 - exp(-dt / tau))),  a_lead = max(a_p - 0.8 j_brake_max dt, -a_brake_max)
+// (a_p: the predicted tick-mean acceleration along the motion), i.e. the drive is asked for the braking
+// deceleration growing at the braking jerk bound (0.8 of it: room for the model's error) instead of the
+// command's. It only ever lowers the command (never below the target, never through zero, and never
+// above the ramp's command): braking is never delayed. A led brake is released at the same jerk (the
+// command then stays below v_p + (a_p + 0.8 j_brake_max dt) / g), so the true deceleration does not
+// drop from the saturation to 0 in one tick when the target rises again.
+//
 // Units: m/s, m/s^2, m/s^3, rad, rad/s; v is the speed of F. Value type, no allocation, not thread-safe.
 #include <cstdint>
 #include <limits>
@@ -64,12 +77,12 @@ enum LimiterFlag : std::uint8_t {
   kLimitSteer = 16,
   kLimitSteerRate = 32,
   kLimitInvalidInput = 64,
-  kLimitServo = 128,       // the servo guard lowered the command (predicted acceleration / jerk)
+  kLimitServo = 128,       // the servo guard or the brake lead lowered the command (predicted acceleration / jerk)
 };
 
 struct LimitedCommand {
   Command command;
-  double accel = 0.0;        // m/s^2 of the applied speed this tick
+  double accel = 0.0;        // m/s^2 of the ramp's command this tick (before the brake lead)
   std::uint8_t flags = 0;    // LimiterFlag bits that were active
 };
 
@@ -81,7 +94,7 @@ class CommandLimiter {
   // Reset the limiter's memory to the vehicle's current measured speed and steering.
   void reset(double v, double phi) {
     v_ = v; phi_ = phi; a_ = 0.0; have_input_ = false;
-    vp_ = v; ap_ = 0.0; have_cmd_ = false;
+    vp_ = v; ap_ = 0.0; have_cmd_ = false; u_ = v; lead_prev_ = false;
   }
   // Limit `desired` for a tick of dt seconds (dt <= 0 holds the previous output). measured_v: the
   // vehicle's measured speed v_F at this tick (NaN = none: the servo prediction runs on the model alone).
@@ -89,7 +102,7 @@ class CommandLimiter {
 
   const CommandLimitTable& table() const { return table_; }
   const SpeedServoModel& servo() const { return servo_; }
-  Command last() const { return {v_, phi_}; }
+  Command last() const { return {u_, phi_}; }   // the last output (with the brake lead)
   double predictedSpeed() const { return vp_; }   // m/s, the servo model's v_F at this tick (servo on)
   double predictedAccel() const { return ap_; }   // m/s^2, its mean over the previous tick
 
@@ -98,6 +111,8 @@ class CommandLimiter {
   void predict(double measured_v);
   // The servo guard on this tick's command v_ (target: this tick's target speed; v_prev: the last command).
   void guard(double target, double v_prev, double dt, LimitedCommand& out);
+  // The brake lead on the output u_ (target: this tick's target speed); the ramp's state v_ is unchanged.
+  void lead(double target, double dt, LimitedCommand& out);
 
   const CommandLimitTable table_;
   const SpeedServoModel servo_;
@@ -105,6 +120,8 @@ class CommandLimiter {
   double vp_ = 0.0, ap_ = 0.0;  // predicted speed of the car now, its mean acceleration over the last tick
   double dt_prev_ = 0.0;        // s, the period the previous command is applied for
   bool have_cmd_ = false;       // a command was issued since reset() (the prediction has something to follow)
+  double u_ = 0.0;              // m/s, the output actually commanded (v_ or lower: the brake lead)
+  bool lead_prev_ = false;      // the previous output was lowered by the brake lead (its release is jerk-bounded)
   double v_in_ = 0.0;        // the previous (bounded) input speed, for the input's own acceleration
   bool have_input_ = false;
 };

@@ -84,6 +84,88 @@ TEST(CommandLimiterServo, ReleaseAfterAStopKeepsTheTrueJerkWithinJmax) {
   }
 }
 
+// A stop command at cruise speed (the avoidance's cut): returns the true motion, the distance driven
+// until the car is slower than 0.05 m/s (the at-fault threshold) and when its true tick-mean deceleration
+// first reached 0.7 m/s^2.
+struct StopRun {
+  TrueMotion m;
+  double distance = 0.0, t_decel = -1.0, min_cmd = 1e9, t_slow = -1.0;
+  bool never_above_ramp = true;
+};
+StopRun stopFrom(const SpeedServoModel& servo, double v0, double a0) {
+  CommandLimiter lim(kCycabCommandLimits, servo), ramp_only(kCycabCommandLimits);
+  ServoCar car;
+  car.v = v0;
+  lim.reset(v0, 0.0);
+  ramp_only.reset(v0, 0.0);
+  // Cruise with a gentle speed-up a0 for 1 s (the limiter's and the servo's memory in steady state).
+  double v = v0;
+  for (int k = 0; k < 20; ++k) {
+    v += a0 * kDt;
+    const LimitedCommand c = lim.apply({v + 0.3 * a0, 0.0}, kDt, car.v);
+    ramp_only.apply({v + 0.3 * a0, 0.0}, kDt);
+    car.step(c.command.v, kDt);
+  }
+  StopRun r;
+  r.m.add(car.v);
+  for (int k = 0; k < 100; ++k) {
+    const double before = car.v;
+    const LimitedCommand c = lim.apply(Command::stop(), kDt, car.v);
+    const LimitedCommand o = ramp_only.apply(Command::stop(), kDt);
+    if (servo.tau_s <= 0.0) {
+      EXPECT_EQ(c.command.v, o.command.v);
+    }
+    r.never_above_ramp = r.never_above_ramp && c.command.v <= o.command.v + 1e-12;
+    r.min_cmd = std::min(r.min_cmd, c.command.v);
+    car.step(c.command.v, kDt);
+    r.m.add(car.v);
+    if (r.t_slow < 0.0) r.distance += 0.5 * (before + car.v) * kDt;
+    if (r.t_slow < 0.0 && car.v < 0.05) r.t_slow = (k + 1) * kDt;
+    if (r.t_decel < 0.0 && (before - car.v) / kDt >= 0.7) r.t_decel = (k + 1) * kDt;
+  }
+  return r;
+}
+
+TEST(CommandLimiterServo, BrakeOnsetLeadsTheServo) {
+  // Session 7: from 1.0 m/s, the former limiter (the guard had no braking part) ramped the COMMAND down
+  // at j_brake_max; behind the 0.3 s servo the car's true deceleration reached 0.7 m/s^2 only after 5
+  // ticks (0.25 s; citr_front seed 1 t = 76.45 s). The brake lead asks the drive for the deceleration
+  // itself at 0.8 j_brake_max: 0.7 m/s^2 within 2-3 ticks, a shorter stop, the true jerk within
+  // j_brake_max, the command never above the ramp's and never below 0.
+  const auto& t = kCycabCommandLimits;
+  SpeedServoModel on;
+  on.tau_s = 0.3;
+  for (double a0 : {0.0, 0.15}) {
+    const StopRun led = stopFrom(on, 1.0, a0);
+    SpeedServoModel off_model;  // the same limiter without its servo model: the ramp alone
+    const StopRun ramp = stopFrom(off_model, 1.0, a0);
+    ASSERT_GT(led.t_decel, 0.0);
+    ASSERT_GT(ramp.t_decel, 0.0);
+    EXPECT_LE(led.t_decel, 0.15 + 1e-9) << "a0 " << a0;
+    EXPECT_GE(ramp.t_decel, 0.2 - 1e-9) << "a0 " << a0;
+    EXPECT_LT(led.distance, ramp.distance - 0.06) << "a0 " << a0;
+    EXPECT_LT(led.t_slow, ramp.t_slow - 0.075) << "a0 " << a0;
+    EXPECT_TRUE(led.never_above_ramp);
+    EXPECT_GE(led.min_cmd, 0.0);
+    EXPECT_LE(led.m.max_abs_j, t.j_brake_max * 1.05) << "a0 " << a0;
+  }
+}
+
+TEST(CommandLimiterServo, ALedBrakeIsReleasedWithinTheBrakingJerk) {
+  // The avoidance cuts to 0 for 0.1 s, then lets the car go on at 0.9 m/s (a pedestrian who turned
+  // away): the deceleration the lead built up is released at the braking jerk (no 0.8 -> 0 step in one
+  // tick), then the speed-up obeys the guard (a_max, j_max).
+  const auto& t = kCycabCommandLimits;
+  for (double hold : {0.05, 0.1, 0.15, 0.2, 0.3}) {
+    SpeedServoModel on;
+    on.tau_s = 0.3;
+    const TrueMotion g = stopAndGo(on, 1.0, hold, 0.9, 6.0);
+    EXPECT_LE(g.max_abs_j, t.j_brake_max * 1.05) << "hold " << hold;
+    EXPECT_LE(g.speedup_a, t.a_max * 1.05) << "hold " << hold;
+    EXPECT_LE(g.burst_j, t.j_max * 1.05) << "hold " << hold;
+  }
+}
+
 TEST(CommandLimiterServo, SpeedUpFromRestAndReverseWithinLimits) {
   const auto& t = kCycabCommandLimits;
   for (double target : {1.5, -0.8}) {
