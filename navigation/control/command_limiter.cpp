@@ -33,7 +33,7 @@ void CommandLimiter::predict(double measured_v) {
     // The previous command v_ held for dt_prev_ through the first-order servo, saturated at a_max.
     const double k = 1.0 - std::exp(-dt_prev_ / servo_.tau_s);
     const double lim = table_.a_max * dt_prev_;
-    const double dv = std::clamp((u_ - vp_) * k, -lim, lim);  // u_: what the drive was given
+    const double dv = std::clamp((v_ - vp_) * k, -lim, lim);
     vp_ += dv;
     ap_ = dv / dt_prev_;
   }
@@ -62,9 +62,6 @@ void CommandLimiter::guard(double target, double v_prev, double dt, LimitedComma
 }
 
 void CommandLimiter::lead(double target, double dt, LimitedCommand& out) {
-  u_ = v_;
-  const bool was_led = lead_prev_;
-  lead_prev_ = false;
   if (!(servo_.tau_s > 0.0)) return;
   const double s = vp_ > 0.0 ? 1.0 : (vp_ < 0.0 ? -1.0 : 0.0);
   if (s == 0.0) return;
@@ -72,27 +69,23 @@ void CommandLimiter::lead(double target, double dt, LimitedCommand& out) {
   // sampled true jerk is held to j_brake_max).
   constexpr double kJerkShare = 0.8;
   const double g = (1.0 - std::exp(-dt / servo_.tau_s)) / dt;  // tick-mean accel per m/s of command - speed
-  const double a_p = s * ap_;                                   // predicted acceleration along the motion
-  const double step = kJerkShare * table_.j_brake_max * dt;
   const double speed = s * vp_;                                 // > 0
-  double u = s * v_;                                            // the ramp's command along the motion
   const double goal = s * target;                               // the target along the motion (0: stop)
-  if (goal < speed) {
-    const double a_lead = std::max(a_p - step, -table_.a_brake_max);
-    u = std::min(u, std::max({goal, 0.0, speed + a_lead / g}));
-  }
-  if (was_led) u = std::min(u, std::max(0.0, speed + (a_p + step) / g));  // release at the same jerk
-  if (u < s * v_ - 1e-12) {
-    u_ = s * u;
-    lead_prev_ = true;
-    out.flags |= kLimitServo;
-  }
+  const double u = s * v_;                                      // the ramp's command along the motion
+  if (!(goal < speed) || u <= 0.0) return;  // not slowing down, or the command already at / through zero
+  const double a_lead = std::max(s * ap_ - kJerkShare * table_.j_brake_max * dt, -table_.a_brake_max);
+  const double led = std::max({goal, 0.0, speed + a_lead / g});
+  if (led >= u) return;
+  // The ramp continues from the led command (its own acceleration memory a_ is kept: no step of the
+  // lead enters the jerk bound), so the output never jumps back up to a ramp that lagged above it.
+  v_ = s * led;
+  out.flags |= kLimitServo;
 }
 
 LimitedCommand CommandLimiter::apply(const Command& desired, double dt, double measured_v) {
   LimitedCommand out;
   if (!(dt > 0.0)) {
-    out.command = {u_, phi_};
+    out.command = {v_, phi_};
     return out;
   }
   predict(measured_v);
@@ -139,9 +132,16 @@ LimitedCommand CommandLimiter::apply(const Command& desired, double dt, double m
   const double v_prev = v_;
   v_ += a * dt;
   a_ = a;
+  // Never through zero against the target (a ramp still braking when the target rises again, e.g. from
+  // a stop to a forward speed, kept falling at its acceleration memory: a reverse command for a forward
+  // target). Stop at 0; the new direction's ramp starts from rest.
+  if ((v_prev >= 0.0 && v_ < 0.0 && target >= 0.0) || (v_prev <= 0.0 && v_ > 0.0 && target <= 0.0)) {
+    v_ = 0.0;
+    a_ = 0.0;
+  }
   // The car behind its speed servo: never faster than the vehicle's limits (the servo guard).
   guard(target, v_prev, dt, out);
-  // Braking: lead the servo (the output u_; the ramp keeps its own state v_, a_).
+  // Braking: lead the servo.
   lead(target, dt, out);
   dt_prev_ = dt;
   have_cmd_ = true;
@@ -152,7 +152,7 @@ LimitedCommand CommandLimiter::apply(const Command& desired, double dt, double m
   const double dp = std::clamp(pt - phi_, -max_step, max_step);
   if (dp != pt - phi_) out.flags |= kLimitSteerRate;
   phi_ += dp;
-  out.command = {u_, phi_};
+  out.command = {v_, phi_};
   out.accel = a_;
   return out;
 }

@@ -30,10 +30,12 @@
 //   max(target, v_p + a_lead dt / (1 - exp(-dt / tau))),  a_lead = max(a_p - 0.8 j_brake_max dt, -a_brake_max)
 // (a_p: the predicted tick-mean acceleration along the motion), i.e. the drive is asked for the braking
 // deceleration growing at the braking jerk bound (0.8 of it: room for the model's error) instead of the
-// command's. It only ever lowers the command (never below the target, never through zero, and never
-// above the ramp's command): braking is never delayed. A led brake is released at the same jerk (the
-// command then stays below v_p + (a_p + 0.8 j_brake_max dt) / g), so the true deceleration does not
-// drop from the saturation to 0 in one tick when the target rises again.
+// command's. It only ever lowers the command (never below the target, never through zero, never above
+// the ramp's command): braking is never delayed. The ramp continues from the led command with its own
+// acceleration memory, so a target that rises again is met by the ramp's jerk-limited turn (no jump of
+// the command, no 0.8 -> 0 step of the true deceleration).
+// The ramp never passes through zero against the target's direction (a ramp still braking when the
+// target rose again fell to a reverse command for a forward target: 1-4 ticks per run on main).
 //
 // Units: m/s, m/s^2, m/s^3, rad, rad/s; v is the speed of F. Value type, no allocation, not thread-safe.
 #include <cstdint>
@@ -82,7 +84,7 @@ enum LimiterFlag : std::uint8_t {
 
 struct LimitedCommand {
   Command command;
-  double accel = 0.0;        // m/s^2 of the ramp's command this tick (before the brake lead)
+  double accel = 0.0;        // m/s^2 of the ramp's own acceleration this tick (without the lead's step)
   std::uint8_t flags = 0;    // LimiterFlag bits that were active
 };
 
@@ -94,7 +96,7 @@ class CommandLimiter {
   // Reset the limiter's memory to the vehicle's current measured speed and steering.
   void reset(double v, double phi) {
     v_ = v; phi_ = phi; a_ = 0.0; have_input_ = false;
-    vp_ = v; ap_ = 0.0; have_cmd_ = false; u_ = v; lead_prev_ = false;
+    vp_ = v; ap_ = 0.0; have_cmd_ = false;
   }
   // Limit `desired` for a tick of dt seconds (dt <= 0 holds the previous output). measured_v: the
   // vehicle's measured speed v_F at this tick (NaN = none: the servo prediction runs on the model alone).
@@ -102,7 +104,7 @@ class CommandLimiter {
 
   const CommandLimitTable& table() const { return table_; }
   const SpeedServoModel& servo() const { return servo_; }
-  Command last() const { return {u_, phi_}; }   // the last output (with the brake lead)
+  Command last() const { return {v_, phi_}; }
   double predictedSpeed() const { return vp_; }   // m/s, the servo model's v_F at this tick (servo on)
   double predictedAccel() const { return ap_; }   // m/s^2, its mean over the previous tick
 
@@ -111,7 +113,7 @@ class CommandLimiter {
   void predict(double measured_v);
   // The servo guard on this tick's command v_ (target: this tick's target speed; v_prev: the last command).
   void guard(double target, double v_prev, double dt, LimitedCommand& out);
-  // The brake lead on the output u_ (target: this tick's target speed); the ramp's state v_ is unchanged.
+  // The brake lead on this tick's command v_ (target: this tick's target speed).
   void lead(double target, double dt, LimitedCommand& out);
 
   const CommandLimitTable table_;
@@ -120,8 +122,6 @@ class CommandLimiter {
   double vp_ = 0.0, ap_ = 0.0;  // predicted speed of the car now, its mean acceleration over the last tick
   double dt_prev_ = 0.0;        // s, the period the previous command is applied for
   bool have_cmd_ = false;       // a command was issued since reset() (the prediction has something to follow)
-  double u_ = 0.0;              // m/s, the output actually commanded (v_ or lower: the brake lead)
-  bool lead_prev_ = false;      // the previous output was lowered by the brake lead (its release is jerk-bounded)
   double v_in_ = 0.0;        // the previous (bounded) input speed, for the input's own acceleration
   bool have_input_ = false;
 };

@@ -72,6 +72,26 @@ TEST(CommandLimiter, DirectionChangeStopsFirst) {
   EXPECT_NEAR(lim.last().v, -0.5, 1e-9);
 }
 
+TEST(CommandLimiter, ARisingTargetDuringABrakeNeverReversesTheCommand) {
+  // Session 7: braking to a stop from 0.06 m/s, the target rises to 0.3 m/s two ticks later while the
+  // ramp still decelerates (its acceleration memory about -0.6 m/s^2): the former ramp kept falling at
+  // j_max and commanded -0.018 m/s (a reverse command for a forward target). It must stop at 0.
+  CommandLimiter lim;
+  lim.reset(0.06, 0.0);
+  lim.apply(Command::stop(), 0.05);
+  lim.apply(Command::stop(), 0.05);
+  for (int n = 0; n < 40; ++n) {
+    const auto out = lim.apply({0.3, 0.0}, 0.05);
+    EXPECT_GE(out.command.v, 0.0) << "tick " << n;
+  }
+  EXPECT_NEAR(lim.last().v, 0.3, 1e-9);
+  // And mirrored in reverse.
+  lim.reset(-0.06, 0.0);
+  lim.apply(Command::stop(), 0.05);
+  lim.apply(Command::stop(), 0.05);
+  for (int n = 0; n < 40; ++n) EXPECT_LE(lim.apply({-0.3, 0.0}, 0.05).command.v, 0.0) << "tick " << n;
+}
+
 TEST(CommandLimiter, NonFiniteInputMeansStop) {
   CommandLimiter lim;
   lim.reset(1.0, 0.1);
