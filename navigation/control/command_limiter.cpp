@@ -61,6 +61,27 @@ void CommandLimiter::guard(double target, double v_prev, double dt, LimitedComma
   out.flags |= kLimitServo;
 }
 
+void CommandLimiter::lead(double target, double dt, LimitedCommand& out) {
+  if (!(servo_.tau_s > 0.0)) return;
+  const double s = vp_ > 0.0 ? 1.0 : (vp_ < 0.0 ? -1.0 : 0.0);
+  if (s == 0.0) return;
+  // Share of j_brake_max planned for the car's deceleration: the rest is room for the model's error (the
+  // sampled true jerk is held to j_brake_max).
+  constexpr double kJerkShare = 0.8;
+  const double g = (1.0 - std::exp(-dt / servo_.tau_s)) / dt;  // tick-mean accel per m/s of command - speed
+  const double speed = s * vp_;                                 // > 0
+  const double goal = s * target;                               // the target along the motion (0: stop)
+  const double u = s * v_;                                      // the ramp's command along the motion
+  if (!(goal < speed) || u <= 0.0) return;  // not slowing down, or the command already at / through zero
+  const double a_lead = std::max(s * ap_ - kJerkShare * table_.j_brake_max * dt, -table_.a_brake_max);
+  const double led = std::max({goal, 0.0, speed + a_lead / g});
+  if (led >= u) return;
+  // The ramp continues from the led command (its own acceleration memory a_ is kept: no step of the
+  // lead enters the jerk bound), so the output never jumps back up to a ramp that lagged above it.
+  v_ = s * led;
+  out.flags |= kLimitServo;
+}
+
 LimitedCommand CommandLimiter::apply(const Command& desired, double dt, double measured_v) {
   LimitedCommand out;
   if (!(dt > 0.0)) {
@@ -111,8 +132,17 @@ LimitedCommand CommandLimiter::apply(const Command& desired, double dt, double m
   const double v_prev = v_;
   v_ += a * dt;
   a_ = a;
+  // Never through zero against the target (a ramp still braking when the target rises again, e.g. from
+  // a stop to a forward speed, kept falling at its acceleration memory: a reverse command for a forward
+  // target). Stop at 0; the new direction's ramp starts from rest.
+  if ((v_prev >= 0.0 && v_ < 0.0 && target >= 0.0) || (v_prev <= 0.0 && v_ > 0.0 && target <= 0.0)) {
+    v_ = 0.0;
+    a_ = 0.0;
+  }
   // The car behind its speed servo: never faster than the vehicle's limits (the servo guard).
   guard(target, v_prev, dt, out);
+  // Braking: lead the servo.
+  lead(target, dt, out);
   dt_prev_ = dt;
   have_cmd_ = true;
   // Steering bound and rate.

@@ -22,6 +22,21 @@
 // command is then v_p + a_cap dt / (1 - exp(-dt / tau)) (the exact first-order step), never through 0.
 // The cap only ever lowers |v| in the direction of motion: braking is never delayed.
 //
+// Brake lead (session 7, the mirror of the guard for slowing down): the command's own braking ramp
+// (a_brake_max, j_brake_max) filtered by the servo made the car's TRUE deceleration reach the drive's
+// 0.8 m/s^2 only 0.2-0.25 s after an avoidance stop (5 ticks: -0.07, -0.27, -0.52, -0.75, -0.8 m/s^2 from
+// a cut at 1 m/s; citr_front seed 1 t = 76.45 s), while the car drove on at nearly full speed. With the
+// servo model on and a target below the predicted speed v_p, the command is lowered to
+//   max(target, v_p + a_lead dt / (1 - exp(-dt / tau))),  a_lead = max(a_p - 0.8 j_brake_max dt, -a_brake_max)
+// (a_p: the predicted tick-mean acceleration along the motion), i.e. the drive is asked for the braking
+// deceleration growing at the braking jerk bound (0.8 of it: room for the model's error) instead of the
+// command's. It only ever lowers the command (never below the target, never through zero, never above
+// the ramp's command): braking is never delayed. The ramp continues from the led command with its own
+// acceleration memory, so a target that rises again is met by the ramp's jerk-limited turn (no jump of
+// the command, no 0.8 -> 0 step of the true deceleration).
+// The ramp never passes through zero against the target's direction (a ramp still braking when the
+// target rose again fell to a reverse command for a forward target: 1-4 ticks per run on main).
+//
 // Units: m/s, m/s^2, m/s^3, rad, rad/s; v is the speed of F. Value type, no allocation, not thread-safe.
 #include <cstdint>
 #include <limits>
@@ -64,12 +79,12 @@ enum LimiterFlag : std::uint8_t {
   kLimitSteer = 16,
   kLimitSteerRate = 32,
   kLimitInvalidInput = 64,
-  kLimitServo = 128,       // the servo guard lowered the command (predicted acceleration / jerk)
+  kLimitServo = 128,       // the servo guard or the brake lead lowered the command (predicted acceleration / jerk)
 };
 
 struct LimitedCommand {
   Command command;
-  double accel = 0.0;        // m/s^2 of the applied speed this tick
+  double accel = 0.0;        // m/s^2 of the ramp's own acceleration this tick (without the lead's step)
   std::uint8_t flags = 0;    // LimiterFlag bits that were active
 };
 
@@ -98,6 +113,8 @@ class CommandLimiter {
   void predict(double measured_v);
   // The servo guard on this tick's command v_ (target: this tick's target speed; v_prev: the last command).
   void guard(double target, double v_prev, double dt, LimitedCommand& out);
+  // The brake lead on this tick's command v_ (target: this tick's target speed).
+  void lead(double target, double dt, LimitedCommand& out);
 
   const CommandLimitTable table_;
   const SpeedServoModel servo_;
