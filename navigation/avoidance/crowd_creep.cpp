@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace bisnav {
 
@@ -19,6 +20,13 @@ int CrowdCreep::peopleNear(const BlindZoneGuard& memory, const Pose2& map_from_v
     if (now - e.seen <= opt_.people_fresh_s && (e.position - car).norm() <= opt_.people_radius) ++n;
   }
   return n;
+}
+
+double CrowdCreep::sideSwingSpeedCap(double kappa, double icr_x) const {
+  // Lateral speed of a footprint point at x: u |kappa| |x - icr_x|, largest at a bumper.
+  const double lever = std::abs(kappa) * std::max(std::abs(rear_x_ - icr_x), std::abs(front_x_ - icr_x));
+  if (!(lever > 0.0) || !std::isfinite(lever)) return std::numeric_limits<double>::infinity();
+  return std::max(0.0, opt_.side_closing_max) / lever;
 }
 
 bool CrowdCreep::inside(const Vec2& p) const {

@@ -17,7 +17,15 @@
 //     over the stopping distance from the creep speed + margin, contains no return of the last scan
 //     (every return: pedestrians, parked cars, whatever the static map says; a blinded laser = no creep);
 //  3. the pedestrian governor (pedestrian_governor.hpp) allows the creep speed (a tracked pedestrian
-//     who can reach the front face within the stopping time stops it as before).
+//     who can reach the front face within the stopping time stops it as before);
+//  4. (session 7) the sides and the rear do not swing sideways faster than side_closing_max: a turning
+//     car's footprint turns about the ICR, a point at x (R frame) moves sideways at u kappa |x - icr_x|,
+//     and every point of the sides and the rear (x <= front_x) is outside the front laser's field, so a
+//     pedestrian there may never have been seen (students001 with the creep: side / rear-corner contacts
+//     at 0.07-0.13 m/s while creeping at 0.2-0.3 m/s with a turn, one never in the field, one last seen
+//     6 s before). The creep speed is capped so that such a pedestrian meets a side closing at most at
+//     side_closing_max (< the at-fault rule's 0.05 m/s, drivers/sim/collision.hpp); a straight creep
+//     moves the sides along themselves and is not capped.
 // Forward only: nothing behind the car is in the laser's field.
 // sweptFree() is the geometric part (pure, no allocation); the runner combines the three conditions.
 // Frames: the R frame of the car (x forward). Not thread-safe (control loop).
@@ -36,6 +44,7 @@ struct CreepOptions {
   double people_radius = 6.0;    // m, a pedestrian track this near R (seen within people_fresh_s) = a crowd
   double people_fresh_s = 1.0;   // s
   double step_m = 0.05;          // m, sampling of the sweep (arc length of the point farthest from the centre)
+  double side_closing_max = 0.04;  // m/s, sideways speed of the unseen sides / rear (the governor's side bound)
 };
 
 class CrowdCreep {
@@ -51,6 +60,11 @@ class CrowdCreep {
   // Pedestrians (the blind-zone guard's memory) seen within people_fresh_s whose last position is within
   // people_radius of R (condition 1).
   int peopleNear(const BlindZoneGuard& memory, const Pose2& map_from_vehicle, double now) const;
+  // Condition 4: the largest front-wheel speed (m/s) at which no point of the footprint with x in
+  // [rear_x, front_x] moves sideways faster than side_closing_max, for a turn of kappa rad per metre of
+  // front-wheel travel about an ICR at x = icr_x (R frame; pedestrian_governor.hpp's GovernorTurn);
+  // +infinity when kappa = 0 (straight).
+  double sideSwingSpeedCap(double kappa, double icr_x) const;
   const CreepOptions& options() const { return opt_; }
 
  private:

@@ -392,14 +392,31 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       // lock, and a turning car's sides sweep sideways); then the other one.
       const double first = avoided.v > 0.0 ? avoided.phi : desired.phi;
       const double second = avoided.v > 0.0 ? desired.phi : avoided.phi;
+      // The creep speed for a steering: the unseen sides and rear swing sideways at most at the creep's
+      // side_closing_max, for the measured (the wheels now) and that steering (crowd_creep.hpp, 4.).
+      const double swing_now = creep_.sideSwingSpeedCap(turnOf(est.phi).kappa, turnOf(est.phi).icr_x);
+      auto speedFor = [&](double ph) {
+        const GovernorTurn tr = turnOf(ph);
+        return std::min({u_creep, swing_now, creep_.sideSwingSpeedCap(tr.kappa, tr.icr_x)});
+      };
+      auto usable = [&](double fr, double ph) { return fr >= need - 1e-9 && speedFor(ph) >= opt_.avoidance_stop_speed; };
       double phi = first, free = std::min(free_now, sweep(first));
-      if (free < need - 1e-9) {
-        phi = second;
-        free = std::min(free_now, sweep(second));
+      if (!usable(free, first)) {
+        const double free2 = std::min(free_now, sweep(second));
+        if (usable(free2, second) || free < need - 1e-9) {
+          phi = second;
+          free = free2;
+        }
       }
       tel_.creep_free_m = free;
-      if (free >= need - 1e-9) {
-        const GovernorResult gc = governor_.limit(u_creep, blind_, pose, now, turnOf(est.phi), turnOf(phi));
+      const double u_go = speedFor(phi);
+      const GovernorTurn turn_phi = turnOf(phi);
+      if (free >= need - 1e-9 && u_go < opt_.avoidance_stop_speed && avoided.v == 0.0 &&
+          std::min(u_creep, creep_.sideSwingSpeedCap(turn_phi.kappa, turn_phi.icr_x)) >= opt_.avoidance_stop_speed) {
+        avoided.phi = phi;  // only the wheels' present lock holds the creep: steer to its steering at rest first
+      }
+      if (free >= need - 1e-9 && u_go >= opt_.avoidance_stop_speed) {
+        const GovernorResult gc = governor_.limit(u_go, blind_, pose, now, turnOf(est.phi), turnOf(phi));
         if (gc.v >= opt_.avoidance_stop_speed) {
           avoided = {gc.v, phi};
           tel_.creep = true;

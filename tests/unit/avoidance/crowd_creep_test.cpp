@@ -56,6 +56,29 @@ TEST(CrowdCreep, TurningSweepFollowsTheArcNotTheStraightCorridor) {
   EXPECT_LT(c.sweptFree(left_m, 1, false, Vec2(0.0, -2.0), 0.6), 0.6);
 }
 
+// Condition 4: the unseen sides and rear of a turning car move sideways at u kappa |x - icr_x|, largest
+// at the bumper farther from the ICR; the cap keeps that at side_closing_max.
+TEST(CrowdCreep, SideSwingCapKeepsTheUnseenSidesBelowTheSideClosingBound) {
+  const CrowdCreep c = creep();
+  const double vmax = c.options().side_closing_max;
+  // Straight: the sides move along themselves, no cap.
+  EXPECT_TRUE(std::isinf(c.sideSwingSpeedCap(0.0, 0.6)));
+  // The CyCab at full lock (phi 0.35, dual steering k = -1, L = 1.2): ICR at x = 0.6, |F - ICR| =
+  // 0.6 / sin(0.35) = 1.75 m, kappa = 0.572 rad/m; the bumpers are 0.95 m from the ICR's x, so the
+  // cap is 0.04 / (0.572 * 0.95) = 0.074 m/s (below the 0.1 m/s creep threshold: no creep at full lock).
+  const double kappa = std::sin(0.35) / 0.6;
+  const double cap = c.sideSwingSpeedCap(kappa, 0.6);
+  EXPECT_NEAR(cap, vmax / (kappa * 0.95), 1e-12);
+  EXPECT_LT(cap, 0.1);
+  // Either direction of turn; at that speed no point of the sides moves faster than the bound.
+  EXPECT_DOUBLE_EQ(c.sideSwingSpeedCap(-kappa, 0.6), cap);
+  for (double x = kRear; x <= kFront + 1e-9; x += 0.05) EXPECT_LE(cap * kappa * std::fabs(x - 0.6), vmax + 1e-12);
+  // An ordinary car (ICR on the rear axle, x = 0): the front bumper is the far end (1.55 m).
+  EXPECT_NEAR(c.sideSwingSpeedCap(0.5, 0.0), vmax / (0.5 * 1.55), 1e-12);
+  // A gentle turn (phi 0.05) keeps the full creep speed.
+  EXPECT_GT(c.sideSwingSpeedCap(std::sin(0.05) / 0.6, 0.6), c.options().speed);
+}
+
 TEST(CrowdCreep, PeopleNearCountsFreshSightingsWithinTheRadius) {
   const CrowdCreep c = creep();
   MovingObstacleTracker tracker;

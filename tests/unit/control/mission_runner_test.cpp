@@ -275,15 +275,18 @@ TEST(MissionRunner, AReplanWhileDrivingHandsOverWithoutSlowingDown) {
 // follows him at the creep speed, held off by the pedestrian governor / the swept footprint.
 struct FollowResult {
   double travelled = 0.0, min_gap = 1e9;
+  double creep_side_speed = 0.0;  // m/s, largest sideways speed of a bumper while creeping
   bool crept = false;
 };
-FollowResult followAWalker(bool creep, double walk_speed, double side_y) {
+FollowResult followAWalker(bool creep, double walk_speed, double side_y, double y0 = 0.0, double theta0 = 0.0,
+                           double side_closing_max = CreepOptions{}.side_closing_max) {
   Rig rig;
-  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.0), 0.0, 0.0, 0.0);
+  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, y0), theta0, 0.0, 0.0);
   rig.side_y = side_y;
   const double dt = 0.05;
   auto opt = optionsTo(40.0);
   opt.creep.enabled = creep;
+  opt.creep.side_closing_max = side_closing_max;
   MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock);
   // An empty static map (the creep and the side check need it: tracks are then unmapped returns only).
   OccupancyGrid empty;
@@ -304,6 +307,15 @@ FollowResult followAWalker(bool creep, double walk_speed, double side_y) {
     const Command c = runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan);
     rig.act(c, dt);
     r.crept = r.crept || runner.lastTelemetry().creep;
+    if (runner.lastTelemetry().creep) {
+      // Sideways speed of the footprint's far bumper about the ICR (the unseen sides / rear), m/s.
+      const double phi = std::max(std::fabs(rig.truth.phi), std::fabs(c.phi));
+      if (phi > 1e-4) {
+        const Vec2 icr = rig.m->icr(phi);
+        const double kappa = 1.0 / std::hypot(rig.m->wheelbase() - icr.x(), icr.y());
+        r.creep_side_speed = std::max(r.creep_side_speed, std::fabs(c.v) * kappa * std::max(std::fabs(-0.35 - icr.x()), std::fabs(1.55 - icr.x())));
+      }
+    }
     const Vec2 p = rig.truth.pose().inverse() * rig.obstacle;  // R frame
     const double dx = std::max({0.0, p.x() - 1.55, -0.35 - p.x()}), dy = std::max(0.0, std::fabs(p.y()) - 0.6);
     r.min_gap = std::min(r.min_gap, std::hypot(dx, dy) - 0.3);
@@ -321,6 +333,22 @@ TEST(MissionRunner, FollowsASlowPedestrianItCannotPassInsteadOfStandingBehindHim
   EXPECT_TRUE(with.crept);
   EXPECT_GT(with.travelled, without.travelled + 2.0);
   EXPECT_GT(with.min_gap, 0.3);
+}
+
+// The same walker, the car starting 0.4 m beside the plan and 0.25 rad off its heading: the law steers
+// hard back onto the plan while the avoidance holds the car, and the creep moved it with that steering
+// (the sides and rear, out of the laser's field, swinging sideways at > 0.05 m/s: students001's creep
+// side contacts). The creep must keep the sideways speed of the unseen footprint at side_closing_max.
+TEST(MissionRunner, CreepKeepsTheUnseenSidesFromSwingingIntoPeople) {
+  const FollowResult r = followAWalker(true, 0.25, 1.2, 0.4, -0.25);
+  // The behaviour before condition 4 (no bound): the test's situation does swing the sides.
+  const FollowResult old = followAWalker(true, 0.25, 1.2, 0.4, -0.25, 1e9);
+  std::printf("creeping with a turn: travelled %.2f m, min gap %.2f m, side speed max %.3f m/s (unbounded: %.2f m, %.3f m/s)\n",
+              r.travelled, r.min_gap, r.creep_side_speed, old.travelled, old.creep_side_speed);
+  EXPECT_GT(old.creep_side_speed, 0.05);
+  EXPECT_TRUE(r.crept);
+  EXPECT_GT(r.travelled, 2.0);
+  EXPECT_LE(r.creep_side_speed, CreepOptions{}.side_closing_max + 1e-6);
 }
 
 TEST(MissionRunner, NoHeapAllocationInTheTickAfterStartUp) {
