@@ -275,18 +275,25 @@ TEST(MissionRunner, AReplanWhileDrivingHandsOverWithoutSlowingDown) {
 // follows him at the creep speed, held off by the pedestrian governor / the swept footprint.
 struct FollowResult {
   double travelled = 0.0, min_gap = 1e9;
-  double max_front_x = -1e9;  // m, the front bumper's furthest x (map frame)
+  double max_front_x = -1e9;      // m, the front bumper's furthest x (map frame)
+  double creep_side_speed = 0.0;  // m/s, largest sideways speed of a bumper while creeping
   bool crept = false;
 };
-// stored_box_x: a 0.3 m deep obstacle across the lane at x = stored_box_x in the STORED map only (the
-// laser does not see it: a parked car where the front laser does not look).
-FollowResult followAWalker(bool creep, double walk_speed, double side_y, double stored_box_x = 1e6) {
+struct FollowSetup {
+  double y0 = 0.0, theta0 = 0.0;  // the car's start beside / off the plan
+  double side_closing_max = CreepOptions{}.side_closing_max;
+  // A 0.3 m deep obstacle across the lane at x = stored_box_x in the STORED map only (the laser does not
+  // see it: a parked car where the front laser does not look).
+  double stored_box_x = 1e6;
+};
+FollowResult followAWalker(bool creep, double walk_speed, double side_y, const FollowSetup& setup = {}) {
   Rig rig;
-  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.0), 0.0, 0.0, 0.0);
+  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, setup.y0), setup.theta0, 0.0, 0.0);
   rig.side_y = side_y;
   const double dt = 0.05;
   auto opt = optionsTo(40.0);
   opt.creep.enabled = creep;
+  opt.creep.side_closing_max = setup.side_closing_max;
   MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock);
   // An empty static map (the creep and the side check need it: tracks are then unmapped returns only).
   OccupancyGrid empty;
@@ -298,7 +305,7 @@ FollowResult followAWalker(bool creep, double walk_speed, double side_y, double 
   for (int r = 0; r < empty.geometry.height; ++r)
     for (int c = 0; c < empty.geometry.width; ++c) {
       const Vec2 p = empty.geometry.cellCentre(c, r);
-      if (p.x() >= stored_box_x && p.x() <= stored_box_x + 0.3 && std::fabs(p.y()) <= 0.8)
+      if (p.x() >= setup.stored_box_x && p.x() <= setup.stored_box_x + 0.3 && std::fabs(p.y()) <= 0.8)
         empty.cells[empty.geometry.index(c, r)] = OccupancyGrid::kOccupied;
     }
   runner.setStaticMap(std::make_shared<const DistanceField>(buildDistanceField(empty)));
@@ -313,6 +320,15 @@ FollowResult followAWalker(bool creep, double walk_speed, double side_y, double 
     const Command c = runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan);
     rig.act(c, dt);
     r.crept = r.crept || runner.lastTelemetry().creep;
+    if (runner.lastTelemetry().creep) {
+      // Sideways speed of the footprint's far bumper about the ICR (the unseen sides / rear), m/s.
+      const double phi = std::max(std::fabs(rig.truth.phi), std::fabs(c.phi));
+      if (phi > 1e-4) {
+        const Vec2 icr = rig.m->icr(phi);
+        const double kappa = 1.0 / std::hypot(rig.m->wheelbase() - icr.x(), icr.y());
+        r.creep_side_speed = std::max(r.creep_side_speed, std::fabs(c.v) * kappa * std::max(std::fabs(-0.35 - icr.x()), std::fabs(1.55 - icr.x())));
+      }
+    }
     const Vec2 p = rig.truth.pose().inverse() * rig.obstacle;  // R frame
     const double dx = std::max({0.0, p.x() - 1.55, -0.35 - p.x()}), dy = std::max(0.0, std::fabs(p.y()) - 0.6);
     r.min_gap = std::min(r.min_gap, std::hypot(dx, dy) - 0.3);
@@ -338,12 +354,28 @@ TEST(MissionRunner, FollowsASlowPedestrianItCannotPassInsteadOfStandingBehindHim
 // car crept through it (measured: its front bumper reached x = 8.7 m).
 TEST(MissionRunner, TheCreepStopsBeforeAStoredObstacleTheLaserDoesNotSee) {
   const double box_x = 3.5;  // between the car (front bumper at 1.55 m) and the walker (from 4.5 m)
-  const FollowResult r = followAWalker(true, 0.25, 1.2, box_x);
+  const FollowResult r = followAWalker(true, 0.25, 1.2, {.stored_box_x = box_x});
   std::printf("creep with a stored obstacle at x = %.1f m: travelled %.2f m, front bumper reached x = %.2f m\n", box_x,
               r.travelled, r.max_front_x);
   EXPECT_TRUE(r.crept);
   EXPECT_GT(r.travelled, 1.0);
   EXPECT_LT(r.max_front_x, box_x);
+}
+
+// The same walker, the car starting 0.4 m beside the plan and 0.25 rad off its heading: the law steers
+// hard back onto the plan while the avoidance holds the car, and the creep moved it with that steering
+// (the sides and rear, out of the laser's field, swinging sideways at > 0.05 m/s: students001's creep
+// side contacts). The creep must keep the sideways speed of the unseen footprint at side_closing_max.
+TEST(MissionRunner, CreepKeepsTheUnseenSidesFromSwingingIntoPeople) {
+  const FollowResult r = followAWalker(true, 0.25, 1.2, {.y0 = 0.4, .theta0 = -0.25});
+  // The behaviour before condition 4 (no bound): the test's situation does swing the sides.
+  const FollowResult old = followAWalker(true, 0.25, 1.2, {.y0 = 0.4, .theta0 = -0.25, .side_closing_max = 1e9});
+  std::printf("creeping with a turn: travelled %.2f m, min gap %.2f m, side speed max %.3f m/s (unbounded: %.2f m, %.3f m/s)\n",
+              r.travelled, r.min_gap, r.creep_side_speed, old.travelled, old.creep_side_speed);
+  EXPECT_GT(old.creep_side_speed, 0.05);
+  EXPECT_TRUE(r.crept);
+  EXPECT_GT(r.travelled, 2.0);
+  EXPECT_LE(r.creep_side_speed, CreepOptions{}.side_closing_max + 1e-6);
 }
 
 TEST(MissionRunner, NoHeapAllocationInTheTickAfterStartUp) {
