@@ -94,6 +94,20 @@ def counterfactual(ticks, s_path, pid, ia, lat, ramp):
     return ('stops', round(t - ta, 2))
 
 
+def contact_and_appearance(ticks, tt, pid, tc):
+    """Tick indices of the contact at time tc and of pedestrian pid's appearance before it (walking back
+    while he is present and did not jump > 0.5 m between ticks: a replay respawn is a new appearance)."""
+    ic = min(len(ticks) - 1, bisect.bisect_left(tt, tc - 1e-6))
+    ia = ic
+    while ia > 0:
+        prev = {p[0]: p for p in ticks[ia - 1]['peds']}.get(pid)
+        cur = {p[0]: p for p in ticks[ia]['peds']}.get(pid)
+        if prev is None or cur is None or math.hypot(prev[1] - cur[1], prev[2] - cur[2]) > 0.5:
+            break
+        ia -= 1
+    return ic, ia
+
+
 def analyse(path):
     ticks, scans, events = load(path)
     tt = [k['t'] for k in ticks]
@@ -104,14 +118,7 @@ def analyse(path):
     out = []
     for ev in events:
         pid, tc = ev['id'], ev['t']
-        ic = min(len(ticks) - 1, bisect.bisect_left(tt, tc - 1e-6))
-        ia = ic
-        while ia > 0:
-            prev = {p[0]: p for p in ticks[ia - 1]['peds']}.get(pid)
-            cur = {p[0]: p for p in ticks[ia]['peds']}.get(pid)
-            if prev is None or cur is None or math.hypot(prev[1] - cur[1], prev[2] - cur[2]) > 0.5:
-                break
-            ia -= 1
+        ic, ia = contact_and_appearance(ticks, tt, pid, tc)
         ta = ticks[ia]['t']
         if tc - ta >= FRESH_S:
             continue

@@ -40,13 +40,7 @@ def analyse(path, all_events=False):
     for ev in events:
         if ev.get('within_stopping') and not all_events: continue
         pid, tc = ev['id'], ev['t']
-        ic = min(len(ticks) - 1, bisect.bisect_left(tt, tc - 1e-6))
-        ia = ic
-        while ia > 0:
-            prev = {p[0]: p for p in ticks[ia - 1]['peds']}.get(pid)
-            cur = {p[0]: p for p in ticks[ia]['peds']}.get(pid)
-            if prev is None or cur is None or math.hypot(prev[1] - cur[1], prev[2] - cur[2]) > 0.5: break
-            ia -= 1
+        ic, ia = fc.contact_and_appearance(ticks, tt, pid, tc)
         ta = ticks[ia]['t']
         # first scan that sees him
         seen = None
