@@ -61,7 +61,7 @@ void CommandLimiter::guard(double target, double v_prev, double dt, LimitedComma
   out.flags |= kLimitServo;
 }
 
-void CommandLimiter::lead(double target, double dt, LimitedCommand& out) {
+void CommandLimiter::lead(double target, double v_prev, double dt, LimitedCommand& out) {
   if (!(servo_.tau_s > 0.0)) return;
   const double s = vp_ > 0.0 ? 1.0 : (vp_ < 0.0 ? -1.0 : 0.0);
   if (s == 0.0) return;
@@ -74,7 +74,10 @@ void CommandLimiter::lead(double target, double dt, LimitedCommand& out) {
   const double u = s * v_;                                      // the ramp's command along the motion
   if (!(goal < speed) || u <= 0.0) return;  // not slowing down, or the command already at / through zero
   const double a_lead = std::max(s * ap_ - kJerkShare * table_.j_brake_max * dt, -table_.a_brake_max);
-  const double led = std::max({goal, 0.0, speed + a_lead / g});
+  // Never below the previous output by more than a_brake_max dt: the lead shapes the drive's deceleration
+  // within the table, it does not lift the command's own braking bound.
+  const double floor = s * v_prev - table_.a_brake_max * dt;
+  const double led = std::max({goal, 0.0, speed + a_lead / g, floor});
   if (led >= u) return;
   // The ramp continues from the led command (its own acceleration memory a_ is kept: no step of the
   // lead enters the jerk bound), so the output never jumps back up to a ramp that lagged above it.
@@ -142,7 +145,7 @@ LimitedCommand CommandLimiter::apply(const Command& desired, double dt, double m
   // The car behind its speed servo: never faster than the vehicle's limits (the servo guard).
   guard(target, v_prev, dt, out);
   // Braking: lead the servo.
-  lead(target, dt, out);
+  lead(target, v_prev, dt, out);
   dt_prev_ = dt;
   have_cmd_ = true;
   // Steering bound and rate.

@@ -31,7 +31,9 @@
 // (a_p: the predicted tick-mean acceleration along the motion), i.e. the drive is asked for the braking
 // deceleration growing at the braking jerk bound (0.8 of it: room for the model's error) instead of the
 // command's. It only ever lowers the command (never below the target, never through zero, never above
-// the ramp's command): braking is never delayed. The ramp continues from the led command with its own
+// the ramp's command, never more than a_brake_max dt below the previous output: the table's braking bound
+// holds for the command with the lead too; session 8, the lead's first tick had dropped the command at
+// 3.4 m/s^2 from a 1 m/s cruise): braking is never delayed. The ramp continues from the led command with its own
 // acceleration memory, so a target that rises again is met by the ramp's jerk-limited turn (no jump of
 // the command, no 0.8 -> 0 step of the true deceleration).
 // The ramp never passes through zero against the target's direction (a ramp still braking when the
@@ -113,8 +115,8 @@ class CommandLimiter {
   void predict(double measured_v);
   // The servo guard on this tick's command v_ (target: this tick's target speed; v_prev: the last command).
   void guard(double target, double v_prev, double dt, LimitedCommand& out);
-  // The brake lead on this tick's command v_ (target: this tick's target speed).
-  void lead(double target, double dt, LimitedCommand& out);
+  // The brake lead on this tick's command v_ (target: this tick's target speed; v_prev: the previous output).
+  void lead(double target, double v_prev, double dt, LimitedCommand& out);
 
   const CommandLimitTable table_;
   const SpeedServoModel servo_;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "navigation/control/command_limiter.hpp"
@@ -90,6 +91,7 @@ TEST(CommandLimiterServo, ReleaseAfterAStopKeepsTheTrueJerkWithinJmax) {
 struct StopRun {
   TrueMotion m;
   double distance = 0.0, t_decel = -1.0, min_cmd = 1e9, t_slow = -1.0;
+  double max_cmd_drop = 0.0;  // m/s^2, the command's own largest slow-down rate
   bool never_above_ramp = true;
 };
 StopRun stopFrom(const SpeedServoModel& servo, double v0, double a0) {
@@ -108,9 +110,12 @@ StopRun stopFrom(const SpeedServoModel& servo, double v0, double a0) {
   }
   StopRun r;
   r.m.add(car.v);
+  double cmd_prev = lim.apply({v + 0.3 * a0, 0.0}, 0.0).command.v;  // dt 0: the held output
   for (int k = 0; k < 100; ++k) {
     const double before = car.v;
     const LimitedCommand c = lim.apply(Command::stop(), kDt, car.v);
+    r.max_cmd_drop = std::max(r.max_cmd_drop, (cmd_prev - c.command.v) / kDt);
+    cmd_prev = c.command.v;
     const LimitedCommand o = ramp_only.apply(Command::stop(), kDt);
     if (servo.tau_s <= 0.0) {
       EXPECT_EQ(c.command.v, o.command.v);
@@ -130,8 +135,8 @@ TEST(CommandLimiterServo, BrakeOnsetLeadsTheServo) {
   // Session 7: from 1.0 m/s, the former limiter (the guard had no braking part) ramped the COMMAND down
   // at j_brake_max; behind the 0.3 s servo the car's true deceleration reached 0.7 m/s^2 only after 5
   // ticks (0.25 s; citr_front seed 1 t = 76.45 s). The brake lead asks the drive for the deceleration
-  // itself at 0.8 j_brake_max: 0.7 m/s^2 within 2-3 ticks, a shorter stop, the true jerk within
-  // j_brake_max, the command never above the ramp's and never below 0.
+  // itself at 0.8 j_brake_max: 0.7 m/s^2 within 3-4 ticks, a shorter stop, the true jerk within
+  // j_brake_max, the command never above the ramp's, never below 0, never falling faster than a_brake_max.
   const auto& t = kCycabCommandLimits;
   SpeedServoModel on;
   on.tau_s = 0.3;
@@ -141,13 +146,20 @@ TEST(CommandLimiterServo, BrakeOnsetLeadsTheServo) {
     const StopRun ramp = stopFrom(off_model, 1.0, a0);
     ASSERT_GT(led.t_decel, 0.0);
     ASSERT_GT(ramp.t_decel, 0.0);
-    EXPECT_LE(led.t_decel, 0.15 + 1e-9) << "a0 " << a0;
-    EXPECT_GE(ramp.t_decel, 0.2 - 1e-9) << "a0 " << a0;
+    std::printf("a0 %.2f: led t_decel %.2f t_slow %.3f dist %.3f drop %.2f | ramp t_decel %.2f t_slow %.3f dist %.3f drop %.2f\n",
+                a0, led.t_decel, led.t_slow, led.distance, led.max_cmd_drop, ramp.t_decel, ramp.t_slow, ramp.distance, ramp.max_cmd_drop);
+    // Capped at the table's a_brake_max for the command (session 8) the lead still brakes the car at
+    // least a tick earlier than the ramp, to a stop at least a tick sooner and 6 cm shorter.
+    EXPECT_LE(led.t_decel, ramp.t_decel - kDt + 1e-9) << "a0 " << a0;
+    EXPECT_LE(led.t_decel, 0.2 + 1e-9) << "a0 " << a0;
     EXPECT_LT(led.distance, ramp.distance - 0.06) << "a0 " << a0;
-    EXPECT_LT(led.t_slow, ramp.t_slow - 0.075) << "a0 " << a0;
+    EXPECT_LE(led.t_slow, ramp.t_slow - kDt + 1e-9) << "a0 " << a0;
     EXPECT_TRUE(led.never_above_ramp);
     EXPECT_GE(led.min_cmd, 0.0);
     EXPECT_LE(led.m.max_abs_j, t.j_brake_max * 1.05) << "a0 " << a0;
+    // The lead asks the drive for the deceleration, but the COMMAND itself still never falls faster than
+    // the table's a_brake_max (the limiter's contract; the server's replan test checks it on telemetry).
+    EXPECT_LE(led.max_cmd_drop, t.a_brake_max + 1e-9) << "a0 " << a0;
   }
 }
 
