@@ -66,6 +66,7 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
       opt_(options),
       clock_(clock),
       planner_(std::move(planner)),
+      box_(FootprintBox::of(model_->params().footprint)),
       law_(model_, options.flat_law),
       ttb_([&] {
         TtbOptions t = options.ttb;
@@ -75,12 +76,10 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
       selector_(options.selector),
       avoidance_(avoidanceFor(options.avoidance, options.limits, options.sectors)),
       tracker_(options.tracker),
-      blind_(options.blind_zone, FootprintBox::of(model_->params().footprint).x_min,
-             FootprintBox::of(model_->params().footprint).half_width),
-      governor_(options.governor, FootprintBox::of(model_->params().footprint).x_max, blind_.rearX(),
-                blind_.halfWidth()),
+      blind_(options.blind_zone, box_.x_min, box_.half_width),
+      governor_(options.governor, box_.x_max, blind_.rearX(), blind_.halfWidth()),
       seen_free_(options.seen_free),
-      creep_(options.creep, blind_.rearX(), FootprintBox::of(model_->params().footprint).x_max, blind_.halfWidth()),
+      creep_(options.creep, blind_.rearX(), box_.x_max, blind_.halfWidth()),
       monitor_(options.replan),
       limiter_(options.limits, options.speed_servo),
       grid_(avoidance_.makeDisplayGrid()) {
@@ -386,7 +385,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       const double second = avoided.v > 0.0 ? desired.phi : avoided.phi;
       // The creep speed for a steering: the unseen sides and rear swing sideways at most at the creep's
       // side_closing_max, for the measured (the wheels now) and that steering (crowd_creep.hpp, 4.).
-      const double swing_now = creep_.sideSwingSpeedCap(turnOf(est.phi).kappa, turnOf(est.phi).icr_x);
+      const double swing_now = creep_.sideSwingSpeedCap(turn_now.kappa, turn_now.icr_x);  // people_known: turnOf(est.phi)
       auto speedFor = [&](double ph) {
         const GovernorTurn tr = turnOf(ph);
         return std::min({u_creep, swing_now, creep_.sideSwingSpeedCap(tr.kappa, tr.icr_x)});
@@ -408,7 +407,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
         avoided.phi = phi;  // only the wheels' present lock holds the creep: steer to its steering at rest first
       }
       if (free >= need - 1e-9 && u_go >= opt_.avoidance_stop_speed) {
-        const GovernorResult gc = governor_.limit(u_go, blind_, pose, now, turnOf(est.phi), turnOf(phi));
+        const GovernorResult gc = governor_.limit(u_go, blind_, pose, now, turn_now, turn_phi);
         if (gc.v >= opt_.avoidance_stop_speed) {
           avoided = {gc.v, phi};
           tel_.creep = true;

@@ -220,6 +220,7 @@ class MissionRunner {
   MissionRunnerOptions opt_;
   const Clock& clock_;
   PlannerCallback planner_;
+  FootprintBox box_;  // the vehicle's footprint box (R frame), for the guards below
 
   FlatControlLaw law_;
   TrajectoryTrackingBehaviour ttb_;
