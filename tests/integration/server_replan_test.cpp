@@ -18,7 +18,9 @@ namespace {
 
 TEST(ServerReplan, ReplansAreWiredToThePlannerWorkerAndSwitchSmoothly) {
   Server server;
-  server.start(ServerOptions{"", "  planner: {replan: {deviation_max_m: 0.01, cooldown_s: 1.5}}\n"});
+  // The control period pinned: the limiter's bounds are per tick (|dv| <= a dt with dt the period).
+  constexpr double kPeriod = 0.05;
+  server.start(ServerOptions{"", "  planner: {replan: {deviation_max_m: 0.01, cooldown_s: 1.5}}\n  control: {period_s: 0.05}\n"});
   const std::string token = makeToken(server, "operator");
   ASSERT_FALSE(token.empty());
   const auto call = [&](bhttp::verb m, const std::string& target, const std::string& body = {}) {
@@ -83,7 +85,8 @@ TEST(ServerReplan, ReplansAreWiredToThePlannerWorkerAndSwitchSmoothly) {
   int replan_events = 0, switched_events = 0, planning_events = 0;
   bool saw_replanning_state = false;
   std::vector<std::string> path_ids;
-  double prev_v = 0.0, prev_t = -1.0, max_up_rate = 0.0, max_down_rate = 0.0;
+  double prev_v = 0.0, max_up_rate = 0.0, max_down_rate = 0.0;
+  std::uint64_t prev_seq = 0;
   std::uint64_t missed0 = ~0ull, missed1 = 0;
   std::string final_state;
   double second_switch_t = -1.0, first_replan_t = 0.0;
@@ -101,13 +104,16 @@ TEST(ServerReplan, ReplansAreWiredToThePlannerWorkerAndSwitchSmoothly) {
       }
     } else if (j["type"] == "telemetry") {
       const double v = j["command"]["v"].get<double>(), t = j["t"].get<double>();
-      if (prev_t >= 0.0 && t > prev_t) {
-        // Speeding up is held to the vehicle's a_max, slowing down to the limiter's braking bound.
-        const double rate = std::abs(v - prev_v) / (t - prev_t);
+      const auto seq = j["seq"].get<std::uint64_t>();
+      if (prev_seq > 0 && seq > prev_seq) {
+        // Speeding up is held to the vehicle's a_max, slowing down to the limiter's braking bound, per
+        // control tick (the frames' sequence numbers; their wall-clock stamps carry the thread's wake-up
+        // jitter, which the limiter's fixed-period bound does not see).
+        const double rate = std::abs(v - prev_v) / (static_cast<double>(seq - prev_seq) * kPeriod);
         const bool up = std::abs(v) > std::abs(prev_v) && v * prev_v >= 0.0;
         (up ? max_up_rate : max_down_rate) = std::max(up ? max_up_rate : max_down_rate, rate);
       }
-      prev_v = v, prev_t = t;
+      prev_v = v, prev_seq = seq;
       const auto missed = j["diagnostics"]["missedTicks"].get<std::uint64_t>();
       if (missed0 == ~0ull) missed0 = missed;
       missed1 = missed;
