@@ -36,7 +36,7 @@ struct BlindZoneOptions {
   double spread_mps = 0.3;      // m/s, growth of the uncertainty radius with the age of the sighting
   double max_spread = 1.0;      // m, cap of that growth
   double lateral_margin = 0.2;  // m, beyond the car's half width
-  double decel = 0.5;           // m/s^2, comfortable braking assumed for the cap
+  double decel = 0.5;           // m/s^2, comfortable braking assumed for the cap (at most the vehicle's a_max: the runner fits it)
   double lag_s = 0.4;           // s, actuator + detection latency assumed for the cap
   double stop_distance = 0.3;   // m, clearance kept when stopped
   int capacity = 128;           // remembered tracks

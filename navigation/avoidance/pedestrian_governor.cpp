@@ -6,6 +6,12 @@
 
 namespace bisnav {
 
+PedestrianGovernorOptions governorFittedTo(PedestrianGovernorOptions options, double a_max, double servo_tau_s) {
+  if (a_max > 0.0) options.decel = std::min(options.decel, a_max);
+  if (servo_tau_s > 0.0) options.lag_s = std::max(options.lag_s, servo_tau_s + options.sensing_lag_s);
+  return options;
+}
+
 PedestrianGovernor::PedestrianGovernor(const PedestrianGovernorOptions& options, double front_x, double rear_x,
                                        double half_width)
     : opt_(options), front_x_(front_x), rear_x_(rear_x), half_width_(half_width) {

@@ -57,7 +57,15 @@ struct PedestrianGovernorOptions {
   int samples = 8;              // time samples over [0, T]
   int iterations = 10;          // bisection steps
   bool use_velocity = true;     // false: every pedestrian predicted standing (the "prediction off" comparison)
+  double sensing_lag_s = 0.2;   // s, scan period (0.14) + control tick: the part of lag_s that is not the servo
 };
+
+// The options fitted to a vehicle (session 8; the defaults above are the CyCab's): never assume more
+// braking than the vehicle's declared a_max (its drive's servo saturates there, both ways: decel =
+// min(decel, a_max)), nor a shorter dead time than its speed servo's lag plus the sensing lag (lag_s =
+// max(lag_s, servo_tau_s + sensing_lag_s)). For the CyCab (a_max 0.8, servo 0.3 s) both stay as they are;
+// a vehicle that brakes at 0.5 m/s^2 or lags 0.6 s gets a longer stopping envelope.
+PedestrianGovernorOptions governorFittedTo(PedestrianGovernorOptions options, double a_max, double servo_tau_s);
 
 // The car's turn for the side check: forward yaw rate per metre of front-wheel travel (rad/m, > 0 counter-
 // clockwise; = +-1 / |F - ICR|) and the x of the ICR in the R frame. kappa = 0: straight (no side motion).

@@ -76,8 +76,13 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
       selector_(options.selector),
       avoidance_(avoidanceFor(options.avoidance, options.limits, options.sectors)),
       tracker_(options.tracker),
-      blind_(options.blind_zone, box_.x_min, box_.half_width),
-      governor_(options.governor, box_.x_max, blind_.rearX(), blind_.halfWidth()),
+      blind_([&] {
+        BlindZoneOptions b = options.blind_zone;
+        if (options.limits.a_max > 0.0) b.decel = std::min(b.decel, options.limits.a_max);  // the vehicle's braking
+        return b;
+      }(), box_.x_min, box_.half_width),
+      governor_(governorFittedTo(options.governor, options.limits.a_max, options.speed_servo.tau_s), box_.x_max,
+                blind_.rearX(), blind_.halfWidth()),
       seen_free_(options.seen_free),
       creep_(options.creep, blind_.rearX(), box_.x_max, blind_.halfWidth()),
       monitor_(options.replan),

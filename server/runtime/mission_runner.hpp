@@ -201,6 +201,8 @@ class MissionRunner {
   // people and forward_first replans are off (bisnavd sets the map with control.static_relief, the default).
   bool hasStaticMap() const { return static_cast<bool>(static_map_); }
   const MissionRunnerOptions& options() const { return opt_; }
+  // The governor as fitted to the vehicle (governorFittedTo: the limits' a_max, the speed servo's lag).
+  const PedestrianGovernorOptions& governorOptions() const { return governor_.options(); }
   std::uint64_t replans() const { return replans_; }
   bool replanPending() const { return replan_pending_; }
   // The planner could not serve the last request: allow the monitor to request again (after its

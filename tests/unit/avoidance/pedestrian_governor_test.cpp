@@ -47,6 +47,30 @@ TEST(PedestrianGovernor, StandingPedestrianAheadCapsSoTheCarStopsBeforeHim) {
   EXPECT_EQ(g.limit(1.0, s.guard, Pose2{3.0, 0.0, 0.0}, 1.0).v, 0.0);
 }
 
+TEST(PedestrianGovernor, FittedToAVehicleThatBrakesLessOrLagsMore) {
+  // The CyCab (a_max 0.8 m/s^2, speed servo 0.3 s) keeps the defaults; a vehicle that can only brake at
+  // 0.4 m/s^2, or whose servo lags 0.7 s, gets the longer envelope and a lower cap for the same pedestrian.
+  const PedestrianGovernorOptions d;
+  const PedestrianGovernorOptions cycab = governorFittedTo(d, 0.8, 0.3);
+  EXPECT_EQ(cycab.decel, d.decel);
+  EXPECT_EQ(cycab.lag_s, d.lag_s);
+  const PedestrianGovernorOptions weak = governorFittedTo(d, 0.4, 0.3);
+  EXPECT_EQ(weak.decel, 0.4);
+  const PedestrianGovernorOptions slow = governorFittedTo(d, 1.5, 0.7);
+  EXPECT_EQ(slow.decel, d.decel) << "more braking than the defaults assume is not relied on";
+  EXPECT_NEAR(slow.lag_s, 0.7 + d.sensing_lag_s, 1e-12);
+  EXPECT_EQ(governorFittedTo(d, 0.8, 0.0).lag_s, d.lag_s) << "no servo model (CAN): the default dead time";
+  Walker s(Vec2(5.0, 0.0), Vec2::Zero());
+  const double v_cycab = PedestrianGovernor(cycab, kFront, kRear, kHalf).limit(1.5, s.guard, Pose2{}, 1.0).v;
+  for (const auto& o : {weak, slow}) {
+    const PedestrianGovernor g(o, kFront, kRear, kHalf);
+    const double v = g.limit(1.5, s.guard, Pose2{}, 1.0).v;
+    EXPECT_LT(v, v_cycab - 0.05);
+    const double big_t = o.lag_s + v / o.decel;
+    EXPECT_LE(g.stoppingDistance(v), 5.0 - kFront - o.radius - o.margin - 0.5 * o.accel * big_t * big_t + 0.05);
+  }
+}
+
 TEST(PedestrianGovernor, CrossingPedestrianSlowsTheCarButNotOneWalkingAway) {
   const PedestrianGovernor g(PedestrianGovernorOptions{}, kFront, kRear, kHalf);
   // 2 m ahead of the front bumper and 2 m to the left, crossing towards the car's path at 1.3 m/s.

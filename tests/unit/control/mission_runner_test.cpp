@@ -137,6 +137,24 @@ TEST(MissionRunner, TracksAStraightPlanToTheGoalInFlatMode) {
   EXPECT_LT(max_lat, 0.05);
 }
 
+TEST(MissionRunner, ThePedestrianGovernorIsFittedToTheVehiclesBrakingAndServo) {
+  // Both bisnavd and the scenario driver build the runner from the vehicle's limit table and the
+  // identified speed servo: a vehicle that brakes at 0.4 m/s^2 behind a 0.7 s servo must not be
+  // governed with the CyCab's 0.8 m/s^2 / 0.5 s stopping envelope.
+  Rig rig;
+  MissionRunnerOptions opt = optionsTo(20.0);
+  opt.limits.a_max = 0.4;
+  opt.speed_servo.tau_s = 0.7;
+  MissionRunner weak(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock);
+  EXPECT_EQ(weak.governorOptions().decel, 0.4);
+  EXPECT_NEAR(weak.governorOptions().lag_s, 0.7 + opt.governor.sensing_lag_s, 1e-12);
+  MissionRunnerOptions cycab = optionsTo(20.0);
+  cycab.speed_servo.tau_s = 0.3;
+  MissionRunner c(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), cycab, rig.clock);
+  EXPECT_EQ(c.governorOptions().decel, cycab.governor.decel);
+  EXPECT_EQ(c.governorOptions().lag_s, cycab.governor.lag_s);
+}
+
 TEST(MissionRunner, StaleInputsAndNoPlanStopWithAReason) {
   Rig rig;
   const double dt = 0.05;
