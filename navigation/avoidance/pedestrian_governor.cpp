@@ -27,10 +27,11 @@ bool PedestrianGovernor::conflict(double u, double sign, const BlindZoneGuard& m
   for (int i = 0; i < memory.remembered(); ++i) {
     const BlindZoneGuard::Entry& e = memory.entry(i);
     const double age = std::max(0.0, now - e.seen);
-    // The leading face: forward only fresh sightings (header); the sides: every sighting within the
-    // prediction horizon (a pedestrian beside the car is out of the laser's view).
+    // The leading face: forward only fresh sightings (header); the sides: every sighting at most
+    // side_max_age_s old (a pedestrian beside the car is out of the laser's view, and one who stood
+    // there while the car stood still is still there: session 8).
     const bool face = !(sign > 0.0 && age > opt_.forward_fresh_s);
-    const bool sides = age <= opt_.horizon_s && (turns[0].kappa != 0.0 || turns[1].kappa != 0.0);
+    const bool sides = age <= opt_.side_max_age_s && (turns[0].kappa != 0.0 || turns[1].kappa != 0.0);
     if (!face && !sides) continue;
     const Vec2 p = vehicle_from_map * e.position;                                   // R frame
     const Vec2 w = opt_.use_velocity ? Vec2(c * e.velocity.x() - s * e.velocity.y(), s * e.velocity.x() + c * e.velocity.y())

@@ -137,6 +137,16 @@ TEST(PedestrianGovernor, ATurningCarsSideThatSwingsTowardsAPedestrianBesideItIsC
   EXPECT_LE(r.v * closing_per_v, g.options().side_closing_max + 1e-3);
   // Either turn counts (measured vs commanded steering).
   EXPECT_TRUE(g.limit(1.0, s.guard, car, 1.0, right, left).limited);
+  // Session 8: seen last 5 s ago (he stood there, out of the laser's view, while the car stood still:
+  // students001 seed 1, t = 100.5 s, the rear swung into him at 0.11 m/s). The sides still count him
+  // (the former rule dropped sightings older than the 2 s prediction horizon); past side_max_age_s not.
+  const double later = 1.0 + 5.0;
+  ASSERT_GT(later - 1.0, g.options().horizon_s);
+  const GovernorResult old_sighting = g.limit(1.0, s.guard, car, later, left, GovernorTurn{});
+  EXPECT_TRUE(old_sighting.limited);
+  EXPECT_LE(old_sighting.v * closing_per_v, g.options().side_closing_max + 1e-3);
+  EXPECT_FALSE(g.limit(1.0, s.guard, car, 1.0 + g.options().side_max_age_s + 0.5, left, GovernorTurn{}).limited);
+  EXPECT_FALSE(g.limit(1.0, s.guard, car, later).limited) << "straight: an old sighting beside the car does not limit";
 }
 
 }  // namespace
