@@ -363,6 +363,11 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       tel_.stop_band = avoided.v != 0.0;
       avoided.v = 0.0;
     }
+    // Held still (avoidance, governor or band): the wheels take the plan's steering. The avoidance's
+    // steering at V = 0 is the argmax of a flat ridge, often full lock either way; the wheels wandered
+    // lock to lock while the car waited (citr_front), so it set off swinging its sides, which the
+    // governor's side check (rightly) held at rest. The plan's steering is where the car goes next.
+    if (avoided.v == 0.0) avoided.phi = desired.phi;
     // Crowd creep (crowd_creep.hpp): forward, among people, the footprint's sweep over the stopping
     // distance + margin free of returns for the measured and the chosen steering, the governor agreeing.
     const double u_creep = std::min(creep_.options().speed, desired.v);

@@ -231,6 +231,42 @@ TEST(MissionRunner, StopsBeforeAnObstacleAndRequestsAReplanWithoutBlocking) {
   EXPECT_LE(max_j, runner.options().limits.j_brake_max + 1e-6);
 }
 
+TEST(MissionRunner, HeldStillTheWheelsTakeThePlansSteering) {
+  // A pedestrian-sized obstacle standing just before the bumper of the car at rest, a little left of the
+  // lane: the car waits (no planner). While it is held still the steering command follows the plan's steering (here
+  // straight), not the avoidance's argmax at V = 0 (a flat ridge: the wheels went to full lock and the
+  // car later set off swinging its sides; citr_front, session 8).
+  Rig rig;
+  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.0), 0.0, 0.0, 0.0);
+  rig.obstacle = Vec2(2.0, 0.2);     // someone standing 0.4 m before the bumper, a little left
+  const double dt = 0.05;
+  MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), optionsTo(25.0), rig.clock);
+  runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 25.0, 1.5)));
+  int held = 0;
+  double worst = 0.0, worst_phi = 0.0;
+  for (int n = 0; n < 600; ++n) {
+    rig.clock.set(n * dt);
+    rig.sense(n * dt);
+    const Command c = runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan);
+    rig.act(c, dt);
+    const auto& t = runner.lastTelemetry();
+    if (std::getenv("BISNAV_DEBUG") && n % 20 == 0)
+      std::printf("t=%.1f x=%.2f v=%.3f phi=%.2f cmd=%.2f,%.2f des=%.2f,%.2f av=%.3f stop=%d\n", n * dt, rig.truth.x, rig.truth.v, rig.truth.phi, c.v, c.phi,
+                  t.desired.v, t.desired.phi, t.avoided.v, static_cast<int>(t.stop));
+    if (t.avoided.v == 0.0 && std::fabs(rig.truth.v) < 1e-3) {
+      ++held;
+      if (held > 20) {  // 1 s into the wait (the steering rate limit brings the wheels over)
+        worst = std::max(worst, std::fabs(c.phi - t.desired.phi));
+        worst_phi = std::max(worst_phi, std::fabs(c.phi));
+      }
+    }
+  }
+  ASSERT_GT(held, 100) << "the car waits in front of the obstacle";
+  std::printf("held %d ticks: |phi command - plan| max %.3f rad, |phi| max %.3f rad\n", held, worst, worst_phi);
+  EXPECT_LT(worst, 0.02) << "steering command vs the plan's while held";
+  EXPECT_LT(worst_phi, 0.1);
+}
+
 TEST(MissionRunner, AReplanWhileDrivingHandsOverWithoutSlowingDown) {
   // Issue 6 Deliver 5 "switch over without a jerk": a replan asked at speed carries the car's speed (the
   // planner's profile starts at it, speed_profile.hpp v_start) and the new plan, which starts at the
