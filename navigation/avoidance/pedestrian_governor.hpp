@@ -30,6 +30,8 @@
 // ICR's x), a pedestrian whose disc reaches a side band (|y| <= half width + the disc, x within the
 // footprint +- the disc) at t conflicts when the side's lateral velocity there towards him,
 // u(t) kappa (x_side - icr_x), exceeds side_closing_max (u(t): the speed after the dead time and braking).
+// Every sighting up to side_max_age_s old counts for the sides (session 8; it was the 2 s prediction
+// horizon, and a pedestrian standing beside the stopped car out of view was forgotten before it set off).
 // By construction a car that obeys the cap is at rest when a pedestrian whose motion stays within the
 // model reaches its leading face; a pedestrian faster or more erratic than the model, or never tracked
 // (outside the laser's field and never seen), is not covered.
