@@ -56,6 +56,18 @@ int cmdAvoid(int argc, char** argv) {
       o.grid_v = static_cast<int>(std::lround((o.v_max - o.v_min) / 0.0125)) + 1;
       o.grid_phi = static_cast<int>(std::lround(2.0 * o.phi_max / 0.005)) + 1;
     }
+    // The desired command must lie in the grid the argmax searches (the vehicle's limits with --vehicle):
+    // outside it the answer would be a clamped grid edge that no one asked for.
+    if (!std::isfinite(des[0]) || des[0] < o.v_min - 1e-9 || des[0] > o.v_max + 1e-9) {
+      std::ostringstream m;
+      m << "--desired: v = " << des[0] << " m/s is outside [" << o.v_min << ", " << o.v_max << "] m/s";
+      throw UsageError(m.str());
+    }
+    if (!std::isfinite(des[1]) || std::abs(des[1]) > o.phi_max + 1e-9) {
+      std::ostringstream m;
+      m << "--desired: phi = " << des[1] << " rad is outside +-" << o.phi_max << " rad";
+      throw UsageError(m.str());
+    }
     BayesianAvoidance oa(o);
     const AvoidanceResult r = oa.fuse(des[0], des[1], d);
     DistributionGrid g = oa.makeDisplayGrid();
