@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "drivers/sim/geometry.hpp"
 #include "drivers/sim/world.hpp"
@@ -40,7 +41,7 @@ Vec2 SocialForceCrowd::freePoint(const World& world) {
   return q;  // region almost full: accept the last draw (constructor validity is the config's job)
 }
 
-void SocialForceCrowd::newGoal(Agent& a, const World& world, const CarView* car) {
+void SocialForceCrowd::newGoal(Agent& a, const World& world, const CarView* car, const Vec2* away_from) {
   const bool was_crossing = a.crossing;
   a.crossing = false;
   if (a.aggressive && car != nullptr && !was_crossing &&
@@ -58,11 +59,19 @@ void SocialForceCrowd::newGoal(Agent& a, const World& world, const CarView* car)
       return;
     }
   }
-  // An ordinary goal: a free point in straight-line view (agents do not plan around walls).
-  for (int tries = 0; tries < 20; ++tries) {
-    a.goal = freePoint(world);
-    if (!world.segmentBlocked(a.p.position, a.goal, cfg_.radius)) return;
+  // An ordinary goal: a free point in straight-line view (agents do not plan around walls); after giving
+  // a goal up, one that does not lie in the direction that held the agent, if one is found.
+  Vec2 visible = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+  for (int tries = 0; tries < 40; ++tries) {
+    const Vec2 g = freePoint(world);
+    if (world.segmentBlocked(a.p.position, g, cfg_.radius)) continue;
+    if (away_from == nullptr || (g - a.p.position).dot(*away_from) <= 0.0) {
+      a.goal = g;
+      return;
+    }
+    visible = g;
   }
+  a.goal = std::isfinite(visible.x()) ? visible : freePoint(world);
 }
 
 void SocialForceCrowd::step(double /*t*/, double dt, const World& world, const CarView& car,
@@ -136,6 +145,18 @@ void SocialForceCrowd::step(double /*t*/, double dt, const World& world, const C
     }
     a.p.position = next;
     a.p.velocity = v;
+    // Patience (header): held with the goal still ahead -> give the goal up.
+    if (cfg_.stuck_s > 0.0 && v.norm() < cfg_.stuck_speed && (a.goal - a.p.position).norm() > 0.5) {
+      a.held_s += dt;
+      if (a.held_s > cfg_.stuck_s) {
+        a.held_s = 0.0;
+        ++give_ups_;
+        const Vec2 held_towards = a.goal - a.p.position;
+        newGoal(a, world, nullptr, &held_towards);
+      }
+    } else {
+      a.held_s = 0.0;
+    }
   }
 }
 

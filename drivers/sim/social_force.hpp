@@ -9,6 +9,10 @@
 // cross_trigger metres when they pick a goal; after a crossing the next goal is an ordinary one.
 // Hard constraint: a step whose straight move would cross or enter a static obstacle is refused
 // (the agent stops and re-targets), so no agent ever passes through a wall.
+// Patience: an agent held below stuck_speed for stuck_s while its goal is still ahead (pressed by the
+// car's repulsion against a parked car, or goal-attraction and repulsion in balance: the social force
+// model's local minimum) gives up that goal and picks an ordinary one away from the direction that held it, as a person
+// turns away. Without it an agent stood pinned beside the stopped car for 50-65 s (exec_aggressive seeds 7, 11).
 // Deterministic: one std::mt19937_64 seeded at construction. Single-threaded.
 #include <cstdint>
 #include <random>
@@ -32,6 +36,8 @@ struct SocialForceConfig {
   double cross_ahead = 5.0;            // m, how far ahead of the car crossers aim
   double cross_trigger = 20.0;         // m, a crosser starts a crossing when the car is this close
   double interaction_range = 3.0;      // m, forces ignored beyond
+  double stuck_s = 3.0;                // s, patience before a held agent re-targets (0 = never)
+  double stuck_speed = 0.15;           // m/s, "held": slower than this with the goal > 0.5 m away
   int id_base = 10000;
 };
 
@@ -45,6 +51,7 @@ class SocialForceCrowd final : public PedestrianSource {
 
   std::size_t size() const { return agents_.size(); }
   std::size_t refusedMoves() const { return refused_; }  // moves stopped by the wall constraint
+  std::size_t giveUps() const { return give_ups_; }       // goals given up by a held agent (patience)
 
  private:
   struct Agent {
@@ -53,14 +60,16 @@ class SocialForceCrowd final : public PedestrianSource {
     double v0 = 1.3;
     bool aggressive = false;
     bool crossing = false;  // current goal is a crossing in front of the car
+    double held_s = 0.0;    // time spent held (patience)
   };
   Vec2 freePoint(const World& world);
-  void newGoal(Agent& a, const World& world, const CarView* car);
+  void newGoal(Agent& a, const World& world, const CarView* car, const Vec2* away_from = nullptr);
 
   SocialForceConfig cfg_;
   std::mt19937_64 rng_;
   std::vector<Agent> agents_;
   std::size_t refused_ = 0;
+  std::size_t give_ups_ = 0;
 };
 
 }  // namespace bisnav::sim

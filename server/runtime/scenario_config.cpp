@@ -106,7 +106,7 @@ ScenarioConfig parse(const YamlView& doc, const std::string& path) {
       int k = 0;
       for (const auto& g : ss->items()) {
         g.rejectUnknown({"count", "region", "speed", "speed_sigma", "aggressive_fraction", "radius", "cross_ahead",
-                         "tau"});
+                         "tau", "stuck_s"});
         sim::SocialForceConfig sf;
         sf.count = g.integer("count", 10, 0, 10000);
         const auto region = g.numbers("region");
@@ -120,6 +120,7 @@ ScenarioConfig parse(const YamlView& doc, const std::string& path) {
         sf.radius = g.number("radius", 0.25, 0.05, 2.0);
         sf.cross_ahead = g.number("cross_ahead", 5.0, 0.5, 50.0);
         sf.tau = g.number("tau", 0.5, 0.05, 5.0);
+        sf.stuck_s = g.number("stuck_s", 3.0, 0.0, 600.0);  // patience; 0 = never give a goal up
         sf.id_base = 100000 * (k + 1);
         c.social.push_back(sf);
         ++k;

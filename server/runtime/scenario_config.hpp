@@ -23,7 +23,8 @@
 //         - {format: vci_csv, file: <path>, fps: 29.97, ...}
 //       social:
 //         - {count: 50, region: [xmin, ymin, xmax, ymax], speed: 1.3, speed_sigma: 0.2,
-//            aggressive_fraction: 0.3, radius: 0.25}
+//            aggressive_fraction: 0.3, radius: 0.25, cross_ahead: 5, tau: 0.5, stuck_s: 3}
+//            # stuck_s: patience of a held agent before it gives its goal up (0 = never)
 //       scripted:                     # drivers/sim/pedestrians_scripted.hpp
 //         - {start: [x, y], waypoints: [[x, y, wait_s], [x, y]], speed: 1.3, radius: 0.25,
 //            trigger: {point: [x, y], within: 5, not_before: 0}}   # point defaults to waypoint 0;

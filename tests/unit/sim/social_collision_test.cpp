@@ -3,7 +3,9 @@
 // car = counted, not at fault; static contacts and clearances).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "drivers/sim/collision.hpp"
 #include "drivers/sim/geometry.hpp"
@@ -93,6 +95,59 @@ TEST(SimSocialForce, CrossersCrossInFrontOfTheCar) {
     prev = now;
   }
   EXPECT_GT(crossings, 20);
+}
+
+// A 1.6 m corridor (y in [0, 1.6]) closed at x = 10 by a stopped car across it: agents whose goal lies
+// beyond the car press against its repulsion, the model's local minimum. With patience they give the
+// goal up and walk away; without it (stuck_s = 0) they stand pinned at the car for the whole run.
+TEST(SimSocialForce, AHeldAgentGivesItsGoalUp) {
+  WorldSpec s;
+  s.polygons.push_back(box(-1.0, -1.0, 21.0, -0.2));
+  s.polygons.push_back(box(-1.0, 1.8, 21.0, 2.6));
+  s.polygons.push_back(box(-1.2, -1.0, -0.4, 2.6));
+  s.polygons.push_back(box(20.4, -1.0, 21.2, 2.6));
+  auto w = World::create(s);
+  ASSERT_TRUE(w.ok());
+  CarView car;
+  car.state.x = 10.0;
+  car.state.y = 0.8;
+  car.state.theta = M_PI / 2;
+  car.footprint = carPose(10.0, 0.8, M_PI / 2);  // 1.2 m wide along x, 2 m across the corridor
+  // The longest time any agent stays near the car (< 1 m from its faces) and slower than 0.15 m/s without
+  // a break, over 2 minutes.
+  auto longestPinned = [&](double stuck_s, std::size_t* give_ups) {
+    SocialForceConfig cfg;
+    cfg.count = 8;
+    cfg.region_min = Vec2(0.5, 0.4);
+    cfg.region_max = Vec2(19.5, 1.2);
+    cfg.stuck_s = stuck_s;
+    SocialForceCrowd crowd(cfg, **w, 5);
+    std::vector<double> run(static_cast<std::size_t>(cfg.count), 0.0);
+    double longest = 0.0;
+    std::vector<Pedestrian> now;
+    for (int k = 0; k < 2400; ++k) {
+      crowd.step(0.05 * (k + 1), 0.05, **w, car, {});
+      now.clear();
+      crowd.appendActive(&now);
+      for (std::size_t i = 0; i < now.size(); ++i) {
+        EXPECT_FALSE((*w)->insideObstacle(now[i].position));
+        const bool pinned = std::fabs(now[i].position.x() - 10.0) < 0.6 + 1.0 && now[i].velocity.norm() < 0.15;
+        run[i] = pinned ? run[i] + 0.05 : 0.0;
+        longest = std::max(longest, run[i]);
+      }
+    }
+    *give_ups = crowd.giveUps();
+    return longest;
+  };
+  std::size_t g_off = 0, g_on = 0;
+  const double off = longestPinned(0.0, &g_off);
+  const double on = longestPinned(3.0, &g_on);
+  std::printf("PATIENCE: longest time an agent stood pinned at the car in 120 s: %.1f s without, %.1f s with (%zu goals given up)\n",
+              off, on, g_on);
+  EXPECT_EQ(g_off, 0u);
+  EXPECT_GT(off, 60.0);  // without patience an agent stands pinned at the car for minutes
+  EXPECT_GT(g_on, 0u);
+  EXPECT_LT(on, 8.0);    // with it, a few seconds: the patience and the turn
 }
 
 TEST(SimCollision, MovingCarHittingPedestrianIsAtFault) {
