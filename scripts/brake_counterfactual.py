@@ -3,7 +3,8 @@
 on the logged path with the logged pedestrian, the car (logged speed at the appearance) starts braking at the
 logged avoidance cut (else the first scan that saw him) through (ramp) the command ramp a_brake 2 m/s^2, j_brake
 10 m/s^3 per 0.05 s tick, or (lead) the brake lead: the drive asked for a deceleration growing at 0.8 j_brake,
-the command never below 0; both behind the simulated servo (tau 0.3 s, |a| <= 0.8 m/s^2). Prints per contact
+the command never below 0 and (session 8, command_limiter.cpp) never dropping faster than a_brake per tick;
+both behind the simulated servo (tau 0.3 s, |a| <= 0.8 m/s^2). The constants are fresh_contacts.py's. Prints per contact
 ('stops' | 'contact', t after the appearance, closing speed along the heading) and the count still at fault
 (closing > 0.05 m/s). Usage: scripts/brake_counterfactual.py run1.jsonl [run2.jsonl ...]"""
 import bisect
@@ -21,7 +22,8 @@ def _load(name):
     return m
 fc = _load('fresh_contacts')
 rc = _load('reaction_chain')
-G = (1 - math.exp(-0.05 / 0.3)) / 0.05
+DT = 0.05  # control period (s)
+G = (1 - math.exp(-DT / fc.TAU)) / DT
 
 def run(ticks, s_path, pid, ia, lat, mode):
     ta = ticks[ia]['t']; v = v0 = abs(ticks[ia]['v']); sb = s_path[ia]; t = ta; h = 0.005
@@ -32,16 +34,16 @@ def run(ticks, s_path, pid, ia, lat, mode):
             if t - ta >= lat:
                 k = int(round((t - ta - lat) / h))
                 if k % 10 == 0:  # a control tick every 0.05 s
+                    ac = min(fc.A_BRAKE, ac + fc.J_BRAKE * DT); vc = max(0.0, vc - ac * DT)
                     if mode == 'ramp':
-                        ac = min(2.0, ac + 10.0 * 0.05); vc = max(0.0, vc - ac * 0.05); cmd = vc
-                    else:  # lead: ask the drive for a decel growing 8 m/s^3 (0.8 j_brake), never below 0
-                        ac = min(2.0, ac + 10.0 * 0.05); vc = max(0.0, vc - ac * 0.05)
-                        acar = min(2.0, acar + 8.0 * 0.05)
-                        cmd = min(vc, max(0.0, v - acar / G))
+                        cmd = vc
+                    else:  # lead: ask the drive for a decel growing at 0.8 j_brake, never below 0, floored
+                        acar = min(fc.A_BRAKE, acar + 0.8 * fc.J_BRAKE * DT)
+                        cmd = max(min(vc, max(0.0, v - acar / G)), cmd - fc.A_BRAKE * DT)
                 tgt = cmd
             else:
                 tgt = v0; cmd = v0; vc = v0
-            dv = max(-0.8 * h, min(0.8 * h, (tgt - v) * min(1.0, h / 0.3)))
+            dv = max(-fc.AMAX * h, min(fc.AMAX * h, (tgt - v) * min(1.0, h / fc.TAU)))
             v += dv; sb += v * h; t += h
         if v <= 0.05: return ('stops', round(t - ta, 2), 0.0)
         pose = ticks[min(len(ticks) - 1, bisect.bisect_left(s_path, sb))]['pose']

@@ -5,6 +5,12 @@
 
 namespace bisnav {
 
+BlindZoneOptions blindZoneFittedTo(BlindZoneOptions options, double a_max, double servo_tau_s) {
+  if (a_max > 0.0) options.decel = std::min(options.decel, a_max);
+  if (servo_tau_s > 0.0) options.lag_s = std::max(options.lag_s, servo_tau_s + options.command_lag_s);
+  return options;
+}
+
 BlindZoneGuard::BlindZoneGuard(const BlindZoneOptions& options, double rear_x, double half_width)
     : opt_(options), rear_x_(rear_x), half_width_(half_width) {
   entries_.resize(static_cast<std::size_t>(std::max(1, opt_.capacity)));

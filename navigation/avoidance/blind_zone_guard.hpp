@@ -37,13 +37,20 @@ struct BlindZoneOptions {
   double max_spread = 1.0;      // m, cap of that growth
   double lateral_margin = 0.2;  // m, beyond the car's half width
   double decel = 0.5;           // m/s^2, comfortable braking assumed for the cap (at most the vehicle's a_max: the runner fits it)
-  double lag_s = 0.4;           // s, actuator + detection latency assumed for the cap
+  double lag_s = 0.4;           // s, actuator + detection latency assumed for the cap (CyCab: 0.3 s servo + command_lag_s)
+  double command_lag_s = 0.1;   // s, the part of lag_s that is not the speed servo (the runner fits lag_s to the vehicle)
   double stop_distance = 0.3;   // m, clearance kept when stopped
   int capacity = 128;           // remembered tracks
   double static_hit_m = 0.05;   // m, field distance that counts as touching a mapped obstacle
   double static_range_m = 4.0;  // m, how far back the static march looks
   double static_stop_distance = 0.08;  // m, kept to mapped obstacles (the plans keep their safety margin)
 };
+
+// The options fitted to a vehicle, as governorFittedTo (pedestrian_governor.hpp): never more braking than
+// the vehicle's a_max (decel = min(decel, a_max)), never a shorter dead time than its speed servo's lag plus
+// the command path (lag_s = max(lag_s, servo_tau_s + command_lag_s)). The CyCab (a_max 0.8, servo 0.3 s)
+// keeps the defaults. a_max or servo_tau_s <= 0: that part is left as it is (no servo model: CAN).
+BlindZoneOptions blindZoneFittedTo(BlindZoneOptions options, double a_max, double servo_tau_s);
 
 class BlindZoneGuard {
  public:

@@ -9,7 +9,7 @@
 // it is at rest at contact, and it only has to be ABLE to stop before what it can reach.
 //
 // The creep lets the car move forward at `speed` (or V_d if lower) when the avoidance asked for less,
-// under three conditions checked every tick:
+// under four conditions checked every tick:
 //  1. people around: a pedestrian track seen within people_fresh_s is within people_radius of R (a
 //     crowd opens; a static blocker - the blocked-lane van - never does, and keeps the §3 behaviour);
 //  2. swept free: the footprint grown by lateral_margin, moved forward along the arc of the steering
@@ -27,7 +27,7 @@
 //     side_closing_max (< the at-fault rule's 0.05 m/s, drivers/sim/collision.hpp); a straight creep
 //     moves the sides along themselves and is not capped.
 // Forward only: nothing behind the car is in the laser's field.
-// sweptFree() is the geometric part (pure, no allocation); the runner combines the three conditions.
+// sweptFree() is the geometric part (pure, no allocation); the runner combines the four conditions.
 // Frames: the R frame of the car (x forward). Not thread-safe (control loop).
 #include <vector>
 
@@ -44,7 +44,7 @@ struct CreepOptions {
   double people_radius = 6.0;    // m, a pedestrian track this near R (seen within people_fresh_s) = a crowd
   double people_fresh_s = 1.0;   // s
   double step_m = 0.05;          // m, sampling of the sweep (arc length of the point farthest from the centre)
-  double side_closing_max = 0.04;  // m/s, sideways speed of the unseen sides / rear (the governor's side bound)
+  double side_closing_max = 0.04;  // m/s, sideways speed of the unseen sides / rear (by default the governor's side bound)
 };
 
 class CrowdCreep {

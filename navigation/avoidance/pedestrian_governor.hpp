@@ -56,7 +56,7 @@ struct PedestrianGovernorOptions {
   double forward_fresh_s = 1.0; // s, forward: only sightings at most this old (see the header comment)
   double stop_speed = 0.05;     // m/s, caps below this become 0 (a closing speed at or below 0.05 m/s is not at fault)
   double side_closing_max = 0.04;  // m/s, lateral speed of a side towards a pedestrian who can reach it (< the 0.05 rule)
-  double side_max_age_s = 8.0;  // s, sightings this old still count for the sides (the blind-zone memory's memory_s)
+  double side_max_age_s = 8.0;  // s, sightings this old still count for the sides (the runner sets the blind-zone memory's memory_s)
   int samples = 8;              // time samples over [0, T]
   int iterations = 10;          // bisection steps
   bool use_velocity = true;     // false: every pedestrian predicted standing (the "prediction off" comparison)

@@ -191,6 +191,8 @@ PlanResult Planner::plan(const PlanRequest& req) const {
         options_.allow_reverse ? planning_internal::rsWord(a0, b0, rho) : planning_internal::dubinsWord(a0, b0, rho);
     if (!options_.allow_reverse)
       for (const CurvatureSegment& c : word) if (c.dir < 0) return {};
+    // No word between distinct configurations: no connection (an empty word means "already there").
+    if (word.empty() && (std::hypot(b0.x - a0.x, b0.y - a0.y) > 1e-9 || std::fabs(angleDiff(b0.tau, a0.tau)) > 1e-9)) return {};
     // Cost floors (smoothing only): the realisation costs at least its word (length, reverse,
     // cusps; measured: never less on TPCAP / MovingAI), and the sharp one (attempt 1) one sharp
     // transition more when its curvature has to change at all.

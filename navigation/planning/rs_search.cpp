@@ -58,52 +58,54 @@ std::vector<CurvatureSegment> dubinsWord(const FlatConfig& a, const FlatConfig& 
   const double two_pi = 2.0 * kPi;
   auto mod2pi = [&](double x) { return x - two_pi * std::floor(x / two_pi); };
   const double dx = (b.x - a.x) / rho, dy = (b.y - a.y) / rho, d = std::hypot(dx, dy);
-  const double th = d > 1e-12 ? std::atan2(dy, dx) : 0.0;
+  const double th = d > 1e-12 ? std::atan2(dy, dx) : a.tau;  // coincident: the heading's frame (0 gave a 2 pi loop)
   const double al = mod2pi(a.tau - th), be = mod2pi(b.tau - th);
   const double sa = std::sin(al), sb = std::sin(be), ca = std::cos(al), cb = std::cos(be), cab = std::cos(al - be);
   const double kl = 1.0 / rho, kr = -1.0 / rho;
   struct Cand { double k[3]; double l[3]; bool ok; };
-  std::vector<Cand> cands;
+  Cand cands[6];
+  int nc = 0;
   {  // LSL
     const double psq = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sa - sb);
     const double t1 = std::atan2(cb - ca, d + sa - sb);
-    cands.push_back({{kl, 0.0, kl}, {mod2pi(t1 - al), std::sqrt(std::max(psq, 0.0)), mod2pi(be - t1)}, psq >= 0.0});
+    cands[nc++] = Cand{{kl, 0.0, kl}, {mod2pi(t1 - al), std::sqrt(std::max(psq, 0.0)), mod2pi(be - t1)}, psq >= 0.0};
   }
   {  // RSR
     const double psq = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sb - sa);
     const double t1 = std::atan2(ca - cb, d - sa + sb);
-    cands.push_back({{kr, 0.0, kr}, {mod2pi(al - t1), std::sqrt(std::max(psq, 0.0)), mod2pi(t1 - be)}, psq >= 0.0});
+    cands[nc++] = Cand{{kr, 0.0, kr}, {mod2pi(al - t1), std::sqrt(std::max(psq, 0.0)), mod2pi(t1 - be)}, psq >= 0.0};
   }
   {  // LSR
     const double psq = -2.0 + d * d + 2.0 * cab + 2.0 * d * (sa + sb);
     const double p = std::sqrt(std::max(psq, 0.0));
     const double t0 = std::atan2(-ca - cb, d + sa + sb) - std::atan2(-2.0, p);
-    cands.push_back({{kl, 0.0, kr}, {mod2pi(t0 - al), p, mod2pi(t0 - be)}, psq >= 0.0});
+    cands[nc++] = Cand{{kl, 0.0, kr}, {mod2pi(t0 - al), p, mod2pi(t0 - be)}, psq >= 0.0};
   }
   {  // RSL
     const double psq = -2.0 + d * d + 2.0 * cab - 2.0 * d * (sa + sb);
     const double p = std::sqrt(std::max(psq, 0.0));
     const double t0 = std::atan2(ca + cb, d - sa - sb) - std::atan2(2.0, p);
-    cands.push_back({{kr, 0.0, kl}, {mod2pi(al - t0), p, mod2pi(be - t0)}, psq >= 0.0});
+    cands[nc++] = Cand{{kr, 0.0, kl}, {mod2pi(al - t0), p, mod2pi(be - t0)}, psq >= 0.0};
   }
   {  // RLR
     const double c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sa - sb)) / 8.0;
     const double ph = std::atan2(ca - cb, d - sa + sb);
     const double p = mod2pi(two_pi - std::acos(std::clamp(c, -1.0, 1.0)));
     const double t = mod2pi(al - ph + mod2pi(0.5 * p));
-    cands.push_back({{kr, kl, kr}, {t, p, mod2pi(al - be - t + mod2pi(p))}, std::abs(c) <= 1.0});
+    cands[nc++] = Cand{{kr, kl, kr}, {t, p, mod2pi(al - be - t + mod2pi(p))}, std::abs(c) <= 1.0};
   }
   {  // LRL
     const double c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sb - sa)) / 8.0;
     const double ph = std::atan2(ca - cb, d + sa - sb);
     const double p = mod2pi(two_pi - std::acos(std::clamp(c, -1.0, 1.0)));
     const double t = mod2pi(-al - ph + 0.5 * p);
-    cands.push_back({{kl, kr, kl}, {t, p, mod2pi(be - al - t + mod2pi(p))}, std::abs(c) <= 1.0});
+    cands[nc++] = Cand{{kl, kr, kl}, {t, p, mod2pi(be - al - t + mod2pi(p))}, std::abs(c) <= 1.0};
   }
   std::vector<CurvatureSegment> best;
   double best_len = std::numeric_limits<double>::infinity();
   const double tol = 1e-6 * std::max(1.0, rho * d);
-  for (const Cand& c : cands) {
+  for (int i = 0; i < nc; ++i) {
+    const Cand& c = cands[i];
     if (!c.ok) continue;
     std::vector<CurvatureSegment> w;
     double len = 0.0;

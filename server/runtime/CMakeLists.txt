@@ -26,7 +26,7 @@ target_link_libraries(bisnav_threads PUBLIC bisnav_core Threads::Threads PRIVATE
 # Replanning (issue 6 §5): the current obstacle map and the replan policy, one implementation for
 # bisnavd and the scenario runner's autonomous driver.
 add_library(bisnav_replan STATIC replan_obstacles.cpp replan_planner.cpp)
-target_link_libraries(bisnav_replan PUBLIC bisnav_planning bisnav_threads PRIVATE bisnav_distance_field bisnav_warnings)
+target_link_libraries(bisnav_replan PUBLIC bisnav_planning bisnav_threads PRIVATE bisnav_distance_field bisnav_mission_runner bisnav_warnings)
 add_library(bisnav_app STATIC app.cpp app_backend.cpp app_control.cpp app_planner.cpp control_backend.cpp slam_worker.cpp)
 target_link_libraries(bisnav_app
   PUBLIC bisnav_server_config bisnav_threads bisnav_replan

@@ -191,13 +191,9 @@ void AppImpl::runReplan(const ReplanRequest& request) {
     req.goal = r.goal;
     req.seed = last_seed_ + 7919u * r.sequence;
     req.cancel = &plan_cancel_;
-    ReplanPolicy policy;
-    policy.people_margin_m = cfg_.replan_people_margin_m;
-    policy.max_reverse_m = cfg_.replan_max_reverse_m;
-    policy.forward_search_iterations = cfg_.replan_forward_search_iterations;
+    const ReplanPolicy policy = replanPolicyFor(runner.get(), cfg_.replan_people_margin_m, cfg_.replan_max_reverse_m,
+                                                cfg_.replan_forward_search_iterations);
     const TickTelemetry now_tel = runner->latestTelemetry();
-    // The runner's reverse gate holds reverse now, and its tracks are pedestrians (MissionRunner::hasStaticMap).
-    policy.forward_first = runner->hasStaticMap() && now_tel.out_of_view_near > 0;
     const ReplanOutcome out = planReplan(model_, *grid_, **field, recent_scans_.snapshot(), req, plannerOptions(), policy,
                                          now_tel.remembered_tracks);
     for (std::size_t k = 0; k + 1 < out.attempts.size(); ++k) {

@@ -379,12 +379,9 @@ class AutonomousDriver final : public ScenarioDriver {
     pr.start = req.from;
     pr.goal = req.goal;
     pr.seed = seed_ + 7919u * req.sequence;
-    ReplanPolicy policy;
-    policy.people_margin_m = cfg_.people_margin_m;
-    policy.max_reverse_m = cfg_.max_reverse_m;
-    policy.forward_search_iterations = cfg_.forward_search_iterations;
+    const ReplanPolicy policy =
+        replanPolicyFor(runner_.get(), cfg_.people_margin_m, cfg_.max_reverse_m, cfg_.forward_search_iterations);
     const int remembered = runner_ ? runner_->latestTelemetry().remembered_tracks : 0;
-    policy.forward_first = runner_ && runner_->hasStaticMap() && runner_->latestTelemetry().out_of_view_near > 0;
     const ReplanOutcome out = planReplan(model_, map_.obstacles, *field_, recent_scans_.snapshot(), pr, plannerOptions(),
                                          policy, remembered);
     const PlanResult& r = out.result;

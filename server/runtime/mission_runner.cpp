@@ -76,13 +76,13 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
       selector_(options.selector),
       avoidance_(avoidanceFor(options.avoidance, options.limits, options.sectors)),
       tracker_(options.tracker),
-      blind_([&] {
-        BlindZoneOptions b = options.blind_zone;
-        if (options.limits.a_max > 0.0) b.decel = std::min(b.decel, options.limits.a_max);  // the vehicle's braking
-        return b;
-      }(), box_.x_min, box_.half_width),
-      governor_(governorFittedTo(options.governor, options.limits.a_max, options.speed_servo.tau_s), box_.x_max,
-                blind_.rearX(), blind_.halfWidth()),
+      blind_(blindZoneFittedTo(options.blind_zone, options.limits.a_max, options.speed_servo.tau_s), box_.x_min,
+             box_.half_width),
+      governor_([&] {
+        PedestrianGovernorOptions g = governorFittedTo(options.governor, options.limits.a_max, options.speed_servo.tau_s);
+        g.side_max_age_s = options.blind_zone.memory_s;  // the sides count every sighting the memory keeps
+        return g;
+      }(), box_.x_max, blind_.rearX(), blind_.halfWidth()),
       seen_free_(options.seen_free),
       creep_(options.creep, blind_.rearX(), box_.x_max, blind_.halfWidth()),
       monitor_(options.replan),
@@ -367,6 +367,8 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     // steering at V = 0 is the argmax of a flat ridge, often full lock either way; the wheels wandered
     // lock to lock while the car waited (citr_front), so it set off swinging its sides, which the
     // governor's side check (rightly) held at rest. The plan's steering is where the car goes next.
+    // The creep below still weighs the avoidance's own steering (avoidance_phi) against the plan's.
+    const double avoidance_phi = avoided.phi;
     if (avoided.v == 0.0) avoided.phi = desired.phi;
     // Crowd creep (crowd_creep.hpp): forward, among people, the footprint's sweep over the stopping
     // distance + margin free of returns for the measured and the chosen steering, the governor agreeing.
@@ -391,8 +393,8 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       // The avoidance's steering first while it is dodging (moving: it steers around what the sectors
       // see), else the plan's (the avoidance's steering at V = 0 is the argmax of a flat ridge, often full
       // lock, and a turning car's sides sweep sideways); then the other one.
-      const double first = avoided.v > 0.0 ? avoided.phi : desired.phi;
-      const double second = avoided.v > 0.0 ? desired.phi : avoided.phi;
+      const double first = avoided.v > 0.0 ? avoidance_phi : desired.phi;
+      const double second = avoided.v > 0.0 ? desired.phi : avoidance_phi;
       // The creep speed for a steering: the unseen sides and rear swing sideways at most at the creep's
       // side_closing_max, for the measured (the wheels now) and that steering (crowd_creep.hpp, 4.).
       const double swing_now = creep_.sideSwingSpeedCap(turn_now.kappa, turn_now.icr_x);  // people_known: turnOf(est.phi)

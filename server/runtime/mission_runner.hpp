@@ -203,6 +203,7 @@ class MissionRunner {
   const MissionRunnerOptions& options() const { return opt_; }
   // The governor as fitted to the vehicle (governorFittedTo: the limits' a_max, the speed servo's lag).
   const PedestrianGovernorOptions& governorOptions() const { return governor_.options(); }
+  const BlindZoneOptions& blindZoneOptions() const { return blind_.options(); }
   std::uint64_t replans() const { return replans_; }
   bool replanPending() const { return replan_pending_; }
   // The planner could not serve the last request: allow the monitor to request again (after its

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "navigation/mapping/distance_field.hpp"
+#include "server/runtime/mission_runner.hpp"
 
 namespace bisnav {
 
@@ -27,6 +28,15 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
     out.attempts.push_back({margin, po.safety_margin_m, !po.allow_reverse, r.status, r.message, margin < 0.0});
     return r;
   };
+  // An attempt, and when its start is invalid (the car within its safety margin of something), the same
+  // without the safety margin: the car must be able to leave where it stands.
+  const auto attemptFromHere = [&](const std::shared_ptr<const DistanceField>& f, const PlannerOptions& po, double margin) {
+    PlanResult r = attempt(f, po, margin);
+    if (r.status != PlanStatus::kInvalidStart || po.safety_margin_m <= 0.0) return r;
+    PlannerOptions no_margin = po;
+    no_margin.safety_margin_m = 0.0;
+    return attempt(f, no_margin, margin);
+  };
   std::shared_ptr<const DistanceField> field;
   const double full = std::max(0.0, policy.people_margin_m);
   std::vector<double> margins{full};
@@ -44,13 +54,9 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
             buildDistanceField(withRecentObstacles(stored, scans, box, keep_clear, ro, &stored_field)));
       }
       field = fields[i];
-      out.result = attempt(field, base, margin);
+      // The no-safety-margin retry only once the people are kept at 0 (the last margin).
+      out.result = margin <= 0.0 ? attemptFromHere(field, base, margin) : attempt(field, base, margin);
       out.people_margin_m = margin;
-      if (out.result.status == PlanStatus::kInvalidStart && margin <= 0.0 && base.safety_margin_m > 0.0) {
-        PlannerOptions no_margin = base;
-        no_margin.safety_margin_m = 0.0;
-        out.result = attempt(field, no_margin, margin);
-      }
       if (out.result.status == PlanStatus::kExact || out.result.status == PlanStatus::kCancelled) break;
     }
   };
@@ -70,12 +76,7 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
     const auto stored_only = std::make_shared<const DistanceField>(stored_field);
     PlannerOptions fs = fo;
     fs.search_iterations = std::max(fo.search_iterations, policy.forward_search_iterations);
-    out.result = attempt(stored_only, fs, -1.0);
-    if (out.result.status == PlanStatus::kInvalidStart && fs.safety_margin_m > 0.0) {
-      PlannerOptions no_margin = fs;
-      no_margin.safety_margin_m = 0.0;
-      out.result = attempt(stored_only, no_margin, -1.0);
-    }
+    out.result = attemptFromHere(stored_only, fs, -1.0);
     if (out.result.status == PlanStatus::kExact || out.result.status == PlanStatus::kCancelled) {
       out.forward_only = out.stored_only = out.result.status == PlanStatus::kExact;
       out.people_margin_m = 0.0;
@@ -104,6 +105,16 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
                          " pedestrian(s) remembered around the car";
   }
   return out;
+}
+
+ReplanPolicy replanPolicyFor(const MissionRunner* runner, double people_margin_m, double max_reverse_m,
+                             long forward_search_iterations) {
+  ReplanPolicy policy;
+  policy.people_margin_m = people_margin_m;
+  policy.max_reverse_m = max_reverse_m;
+  policy.forward_search_iterations = forward_search_iterations;
+  policy.forward_first = runner != nullptr && runner->hasStaticMap() && runner->latestTelemetry().out_of_view_near > 0;
+  return policy;
 }
 
 }  // namespace bisnav

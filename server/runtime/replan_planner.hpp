@@ -73,6 +73,14 @@ struct ReplanOutcome {
 // Total length driven in reverse along a trajectory (m).
 double reverseLength(const Trajectory& trajectory);
 
+class MissionRunner;
+// The policy for a replan `runner` asks now (bisnavd and the scenario driver both build it here): the
+// configured people margin, reverse bound and forward search budget; forward_first while the runner's
+// reverse gate holds reverse (a static map set, so its tracks are pedestrians, and someone remembered
+// near the car out of the laser's view). runner may be null (no gate: forward_first false).
+ReplanPolicy replanPolicyFor(const MissionRunner* runner, double people_margin_m, double max_reverse_m,
+                             long forward_search_iterations);
+
 // `stored`: the map's obstacle grid; `stored_field`: its distance field; `scans`: the recent scans
 // with the map pose of R at each; `request`: start (the state when the replan was asked) and goal;
 // `options`: the planner's options (safety margin, budget, limits).

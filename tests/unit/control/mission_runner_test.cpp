@@ -148,11 +148,17 @@ TEST(MissionRunner, ThePedestrianGovernorIsFittedToTheVehiclesBrakingAndServo) {
   MissionRunner weak(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock);
   EXPECT_EQ(weak.governorOptions().decel, 0.4);
   EXPECT_NEAR(weak.governorOptions().lag_s, 0.7 + opt.governor.sensing_lag_s, 1e-12);
+  // The blind-zone guard (reversing among remembered people) likewise: braking and dead time.
+  EXPECT_EQ(weak.blindZoneOptions().decel, 0.4);
+  EXPECT_NEAR(weak.blindZoneOptions().lag_s, 0.7 + opt.blind_zone.command_lag_s, 1e-12);
+  EXPECT_EQ(weak.governorOptions().side_max_age_s, opt.blind_zone.memory_s);
   MissionRunnerOptions cycab = optionsTo(20.0);
   cycab.speed_servo.tau_s = 0.3;
   MissionRunner c(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), cycab, rig.clock);
   EXPECT_EQ(c.governorOptions().decel, cycab.governor.decel);
   EXPECT_EQ(c.governorOptions().lag_s, cycab.governor.lag_s);
+  EXPECT_EQ(c.blindZoneOptions().decel, cycab.blind_zone.decel);
+  EXPECT_EQ(c.blindZoneOptions().lag_s, cycab.blind_zone.lag_s);
 }
 
 TEST(MissionRunner, StaleInputsAndNoPlanStopWithAReason) {
@@ -242,7 +248,7 @@ TEST(MissionRunner, HeldStillTheWheelsTakeThePlansSteering) {
   const double dt = 0.05;
   MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), optionsTo(25.0), rig.clock);
   runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 25.0, 1.5)));
-  int held = 0;
+  int held = 0, held_run = 0;  // held ticks in all, and in a row
   double worst = 0.0, worst_phi = 0.0;
   for (int n = 0; n < 600; ++n) {
     rig.clock.set(n * dt);
@@ -255,10 +261,12 @@ TEST(MissionRunner, HeldStillTheWheelsTakeThePlansSteering) {
                   t.desired.v, t.desired.phi, t.avoided.v, static_cast<int>(t.stop));
     if (t.avoided.v == 0.0 && std::fabs(rig.truth.v) < 1e-3) {
       ++held;
-      if (held > 20) {  // 1 s into the wait (the steering rate limit brings the wheels over)
+      if (++held_run > 20) {  // 1 s into this wait (the steering rate limit brings the wheels over)
         worst = std::max(worst, std::fabs(c.phi - t.desired.phi));
         worst_phi = std::max(worst_phi, std::fabs(c.phi));
       }
+    } else {
+      held_run = 0;
     }
   }
   ASSERT_GT(held, 100) << "the car waits in front of the obstacle";

@@ -194,6 +194,12 @@ TEST(CcSearch, DubinsWordEndsAtTheTargetForwardOnly) {
   const FlatConfig a{0.0, 0.0, 0.0, 0.0}, b{-5.0, 0.0, 0.0, 0.0};
   EXPECT_NEAR(planning_internal::wordLength(planning_internal::rsWord(a, b, rho)), 5.0, 1e-9);
   EXPECT_GE(planning_internal::wordLength(planning_internal::dubinsWord(a, b, rho)), 2.0 * kPi * rho);
+  // Coincident configurations, any heading: the empty word (length 0), not a full loop (the heuristic at
+  // the goal would be 2 pi rho).
+  for (double th : {0.0, 1.0, -2.5, 3.1}) {
+    const FlatConfig c{3.0, -4.0, th, 0.0};
+    EXPECT_NEAR(planning_internal::wordLength(planning_internal::dubinsWord(c, c, rho)), 0.0, 1e-9) << th;
+  }
 }
 
 }  // namespace

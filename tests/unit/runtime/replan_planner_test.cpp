@@ -209,12 +209,25 @@ TEST(ReplanPlanner, ForwardFirstSearchesTheStoredMapWithItsOwnExpansionBudget) {
   policy.forward_search_iterations = 2000;
   const ReplanOutcome small = planReplan(model, stored, field, {}, req, po, policy, 3);
   EXPECT_FALSE(small.stored_only);
+  // The stored-map forward search did run, and found nothing in 2000 expansions.
+  bool tried_stored = false;
+  for (const ReplanAttempt& a : small.attempts)
+    tried_stored = tried_stored || (a.stored_only && a.forward_only && a.status != PlanStatus::kExact);
+  EXPECT_TRUE(tried_stored);
   policy.forward_search_iterations = 200000;
   const ReplanOutcome big = planReplan(model, stored, field, {}, req, po, policy, 3);
   ASSERT_EQ(big.result.status, PlanStatus::kExact) << big.result.message;
   EXPECT_TRUE(big.forward_only);
   EXPECT_TRUE(big.stored_only);
   EXPECT_DOUBLE_EQ(reverseLength(big.result.trajectory), 0.0);
+}
+
+TEST(ReplanPlanner, PolicyForARunnerTakesTheConfigurationAndNoGateWithoutARunner) {
+  const ReplanPolicy p = replanPolicyFor(nullptr, 0.7, 4.0, 12345);
+  EXPECT_EQ(p.people_margin_m, 0.7);
+  EXPECT_EQ(p.max_reverse_m, 4.0);
+  EXPECT_EQ(p.forward_search_iterations, 12345);
+  EXPECT_FALSE(p.forward_first);
 }
 
 TEST(ReplanPlanner, ForwardFirstPlansThroughMovingPeopleOnTheStoredMapWhenTheyFillTheWay) {
