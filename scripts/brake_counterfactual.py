@@ -9,7 +9,6 @@ both behind the simulated servo (tau 0.3 s, |a| <= 0.8 m/s^2). The constants are
 (closing > 0.05 m/s). Usage: scripts/brake_counterfactual.py run1.jsonl [run2.jsonl ...]"""
 import bisect
 import importlib.util
-import json
 import math
 import os
 import sys
@@ -63,10 +62,7 @@ n_rows = 0
 for f in sys.argv[1:]:
     rs = rc.analyse(f)
     n_rows += len(rs)
-    ticks = []
-    for l in open(f):
-        j = json.loads(l)
-        if j['type'] == 'tick': j.pop('trajectory', None); ticks.append(j)
+    ticks = fc.load(f)[0]
     tt = [k['t'] for k in ticks]
     s_path = [0.0]
     for a, b in zip(ticks, ticks[1:]): s_path.append(s_path[-1] + math.hypot(b['pose'][0] - a['pose'][0], b['pose'][1] - a['pose'][1]))

@@ -29,12 +29,7 @@ def seen_in(sc, pose, p):
     return False
 
 def analyse(path, all_events=False):
-    ticks, scans, events = [], [], []
-    for line in open(path):
-        j = json.loads(line)
-        if j['type'] == 'tick': j.pop('trajectory', None); ticks.append(j)
-        elif j['type'] == 'scan': scans.append(j)
-        elif j['type'] == 'collision' and j.get('what') == 'pedestrian' and j.get('at_fault'): events.append(j)
+    ticks, scans, events = fc.load(path)
     tt = [k['t'] for k in ticks]; st = [s['t'] for s in scans]
     out = []
     for ev in events:
