@@ -9,6 +9,10 @@
 
 namespace bisnav::sim {
 
+namespace {
+constexpr double kGoalReachedM = 0.5;  // an agent this near its goal has arrived (and is not held)
+}  // namespace
+
 SocialForceCrowd::SocialForceCrowd(const SocialForceConfig& cfg, const World& world, std::uint64_t seed)
     : cfg_(cfg), rng_(seed) {
   std::normal_distribution<double> speed(cfg_.speed, cfg_.speed_sigma);
@@ -84,7 +88,7 @@ void SocialForceCrowd::step(double /*t*/, double dt, const World& world, const C
     Agent& a = agents_[i];
     const Vec2 to_goal = a.goal - a.p.position;
     const double dg = to_goal.norm();
-    if (dg < 0.5) {
+    if (dg < kGoalReachedM) {
       newGoal(a, world, &car);
     }
     const Vec2 e = dg > 1e-9 ? Vec2(to_goal / dg) : Vec2::Zero();
@@ -146,7 +150,7 @@ void SocialForceCrowd::step(double /*t*/, double dt, const World& world, const C
     a.p.position = next;
     a.p.velocity = v;
     // Patience (header): held with the goal still ahead -> give the goal up.
-    if (cfg_.stuck_s > 0.0 && v.norm() < cfg_.stuck_speed && (a.goal - a.p.position).norm() > 0.5) {
+    if (cfg_.stuck_s > 0.0 && v.norm() < cfg_.stuck_speed && (a.goal - a.p.position).norm() > kGoalReachedM) {
       a.held_s += dt;
       if (a.held_s > cfg_.stuck_s) {
         a.held_s = 0.0;

@@ -1,31 +1,18 @@
 // Runs the real `bisnav avoid`: the tech-notes §3 vector through the CLI, the grid's shape, and bad
 // arguments (exit 2, one line naming what is wrong).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/unit/cli/cli_run.hpp"
+
+namespace bisnav {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun runCli(const std::string& args) {
-  const std::string cmd = std::string(BISNAV_BIN) + " " + args + " 2>&1";
-  CliRun r{0, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::CliRun;
+using test::runCli;
 
 TEST(CliAvoid, TechNotesVectorAndGrid) {
   // Tech-notes §3, "3.0 m sector 5": mixture argmax (1.375, -0.180) within one grid cell.
@@ -76,3 +63,4 @@ TEST(CliAvoid, BadArgumentsExitTwoWithOneLineReason) {
 }
 
 }  // namespace
+}  // namespace bisnav

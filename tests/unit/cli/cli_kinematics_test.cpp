@@ -1,30 +1,17 @@
 // Runs the real `bisnav` executable: JSON output and exit codes for bad arguments.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/unit/cli/cli_run.hpp"
+
+namespace bisnav {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun runCli(const std::string& args) {
-  const std::string cmd = std::string(BISNAV_BIN) + " " + args + " 2>&1";
-  CliRun r{0, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::CliRun;
+using test::runCli;
 
 TEST(CliKinematics, FlatJsonMatchesTechNotes) {
   const CliRun r = runCli("kinematics flat --L 1.2 --k -0.5 --phi 0.3 --json");
@@ -67,3 +54,4 @@ TEST(CliKinematics, Version) {
 }
 
 }  // namespace
+}  // namespace bisnav
