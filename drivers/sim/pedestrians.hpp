@@ -35,6 +35,8 @@ class PedestrianSource {
                     const std::vector<Pedestrian>& others) = 0;
   // Append the pedestrians present at the current time.
   virtual void appendActive(std::vector<Pedestrian>* out) const = 0;
+  // Pedestrians the source left out because they would have appeared next to the car.
+  virtual std::size_t spawnsLeftOut() const { return 0; }
 };
 
 }  // namespace bisnav::sim

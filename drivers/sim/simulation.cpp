@@ -131,4 +131,10 @@ void SimPorts::publish(const Simulation& sim) {
   scan_ = std::move(scan);
 }
 
+std::size_t Simulation::spawnsLeftOut() const {
+  std::size_t n = 0;
+  for (const auto& src : sources_) n += src->spawnsLeftOut();
+  return n;
+}
+
 }  // namespace bisnav::sim

@@ -60,6 +60,8 @@ class Simulation {
   const std::vector<std::shared_ptr<const LaserScan>>& newScans() const { return new_scans_; }
   std::shared_ptr<const LaserScan> latestScan() const { return latest_scan_; }
   const std::vector<Pedestrian>& pedestrians() const { return peds_; }
+  // Summed over the sources (replays with a spawn clearance).
+  std::size_t spawnsLeftOut() const;
   const CollisionMonitor& collisions() const { return collisions_; }
   std::vector<Vec2> footprint() const;
   VehicleFeedback feedback() const;

@@ -5,8 +5,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <tuple>
+
+#include "drivers/sim/geometry.hpp"
 
 namespace bisnav::sim {
 namespace {
@@ -188,42 +191,116 @@ std::vector<double> sampleSpeeds(const TrajectorySet& set) {
   return out;
 }
 
-ReplayCrowd::ReplayCrowd(std::shared_ptr<const TrajectorySet> set, ReplayPlacement placement, int id_base)
-    : set_(std::move(set)), place_(placement) {
-  int k = 0;
-  for (const auto& [id, samples] : set_->tracks) tracks_.push_back({id_base + k++, &samples, 0});
+namespace {
+
+// Mean velocity over the first (from_end: last) second of samples; zero for a single sample.
+Vec2 endVelocity(const std::vector<TrackSample>& s, bool from_end) {
+  constexpr double kWindowS = 1.0;
+  if (s.size() < 2) return Vec2::Zero();
+  if (!from_end) {
+    std::size_t k = 1;
+    while (k + 1 < s.size() && s[k + 1].t - s.front().t <= kWindowS) ++k;
+    return (s[k].p - s.front().p) / (s[k].t - s.front().t);
+  }
+  std::size_t k = s.size() - 2;
+  while (k > 0 && s.back().t - s[k - 1].t <= kWindowS) --k;
+  return (s.back().p - s[k].p) / (s.back().t - s[k].t);
 }
 
-void ReplayCrowd::step(double t, double /*dt*/, const World& /*world*/, const CarView& /*car*/,
+}  // namespace
+
+ReplayCrowd::ReplayCrowd(std::shared_ptr<const TrajectorySet> set, ReplayPlacement placement, int id_base)
+    : set_(std::move(set)), place_(placement) {
+  // Centre of the recording (for the walk direction of a track with no motion of its own).
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& [id, samples] : set_->tracks)
+    for (const auto& q : samples) lo = lo.cwiseMin(q.p), hi = hi.cwiseMax(q.p);
+  const Vec2 centre = set_->tracks.empty() ? Vec2::Zero() : Vec2(0.5 * (lo + hi));
+  // A standing start or end (slower than this, sim m/s) walks at kReplayWalkPace instead.
+  constexpr double kStandingSpeed = 0.2;
+  const double ts = place_.time_scale;
+  auto walkVelocity = [&](const std::vector<TrackSample>& s, bool exit) -> Vec2 {
+    const Vec2 v = endVelocity(s, exit);
+    if (v.norm() / ts >= kStandingSpeed) return v;
+    Vec2 d = s.back().p - s.front().p;
+    if (d.norm() < 0.3) d = exit ? Vec2(s.back().p - centre) : Vec2(centre - s.front().p);
+    if (d.norm() < 1e-6) d = Vec2::UnitX();
+    return d.normalized() * kReplayWalkPace * ts;  // file units
+  };
+  int k = 0;
+  for (const auto& [id, samples] : set_->tracks)
+    tracks_.push_back({id_base + k++, &samples, walkVelocity(samples, false), walkVelocity(samples, true), -1, {}});
+  const double span = set_->t_last - set_->t_first;
+  if (place_.loop && span > 0.0)
+    slots_ = static_cast<int>(std::floor((place_.walk_in_s + place_.walk_out_s) / ts / span)) + 2;
+}
+
+bool ReplayCrowd::stateAt(const Track& tr, double tf, Vec2* p, Vec2* v) const {
+  const auto& sm = *tr.samples;
+  const double w_in = place_.walk_in_s / place_.time_scale, w_out = place_.walk_out_s / place_.time_scale;
+  if (tf < sm.front().t - w_in || tf > sm.back().t + w_out) return false;
+  if (tf < sm.front().t) {
+    *v = tr.v_in;
+    *p = sm.front().p - tr.v_in * (sm.front().t - tf);
+  } else if (tf >= sm.back().t) {
+    *v = w_out > 0.0 ? tr.v_out : Vec2::Zero();
+    *p = sm.back().p + *v * (tf - sm.back().t);
+  } else {
+    const auto b = std::upper_bound(sm.begin(), sm.end(), tf, [](double x, const TrackSample& q) { return x < q.t; });
+    const auto a = b - 1;
+    *v = (b->p - a->p) / (b->t - a->t);
+    *p = a->p + (tf - a->t) * *v;
+  }
+  return true;
+}
+
+void ReplayCrowd::step(double t, double /*dt*/, const World& /*world*/, const CarView& car,
                        const std::vector<Pedestrian>& /*others*/) {
   active_.clear();
   const double span = set_->t_last - set_->t_first;
+  const bool loops = place_.loop && span > 0.0;
+  const bool walks = place_.walk_in_s > 0.0 || place_.walk_out_s > 0.0;
   // File time of sim time t.
-  double tf = set_->t_first + (t - place_.time_offset) / place_.time_scale;
-  if (place_.loop && span > 0.0 && tf > set_->t_last) tf = set_->t_first + std::fmod(tf - set_->t_first, span);
+  const double tf = set_->t_first + (t - place_.time_offset) / place_.time_scale;
   const double c = std::cos(place_.rotation), s = std::sin(place_.rotation);
-  auto toMap = [&](const Vec2& p) { return Vec2(place_.offset.x() + c * p.x() - s * p.y(), place_.offset.y() + s * p.x() + c * p.y()); };
-  for (auto& tr : tracks_) {
-    const auto& sm = *tr.samples;
-    if (tf < sm.front().t || tf > sm.back().t) continue;
-    if (tr.cursor >= sm.size() || sm[tr.cursor].t > tf) tr.cursor = 0;  // time went back (loop)
-    while (tr.cursor + 1 < sm.size() && sm[tr.cursor + 1].t <= tf) ++tr.cursor;
+  const int n = static_cast<int>(tracks_.size());
+  // Repetition r of track tr at its own file time tf_r.
+  auto emit = [&](Track& tr, double tf_r, int r, int id) {
+    Vec2 pf, vf;
+    if (!stateAt(tr, tf_r, &pf, &vf)) return;
+    vf /= place_.time_scale;
     Pedestrian p;
-    p.id = tr.id;
+    p.id = id;
     p.radius = place_.radius;
     p.kind = PedestrianKind::kReplay;
-    if (tr.cursor + 1 < sm.size()) {
-      const auto& a = sm[tr.cursor];
-      const auto& b = sm[tr.cursor + 1];
-      const double u = (tf - a.t) / (b.t - a.t);
-      const Vec2 pf = a.p + u * (b.p - a.p);
-      const Vec2 vf = (b.p - a.p) / (b.t - a.t) / place_.time_scale;
-      p.position = toMap(pf);
-      p.velocity = Vec2(c * vf.x() - s * vf.y(), s * vf.x() + c * vf.y());
-    } else {
-      p.position = toMap(sm.back().p);
+    p.position = Vec2(place_.offset.x() + c * pf.x() - s * pf.y(), place_.offset.y() + s * pf.x() + c * pf.y());
+    p.velocity = Vec2(c * vf.x() - s * vf.y(), s * vf.x() + c * vf.y());
+    if (r > tr.started) {  // this repetition appears now
+      tr.started = r;
+      std::erase_if(tr.left_out, [&](int q) { return q <= r - slots_; });
+      if (place_.spawn_clearance_m > 0.0 && car.footprint.size() >= 3 &&
+          polygonCircleDistance(car.footprint, p.position, p.radius) < place_.spawn_clearance_m) {
+        tr.left_out.push_back(r);
+        ++left_out_;
+      }
     }
+    if (std::find(tr.left_out.begin(), tr.left_out.end(), r) != tr.left_out.end()) return;
     active_.push_back(p);
+  };
+  for (auto& tr : tracks_) {
+    if (!loops) {
+      emit(tr, tf, 0, tr.id);
+    } else if (!walks) {  // one repetition at a time, restarting when the file ends
+      const bool wrapped = tf > set_->t_last;
+      emit(tr, wrapped ? set_->t_first + std::fmod(tf - set_->t_first, span) : tf,
+           wrapped ? static_cast<int>(std::floor((tf - set_->t_first) / span)) : 0, tr.id);
+    } else {  // every repetition r whose walk-in .. walk-out covers tf
+      const double w_in = place_.walk_in_s / place_.time_scale, w_out = place_.walk_out_s / place_.time_scale;
+      const auto& sm = *tr.samples;
+      const int r_lo = std::max(0, static_cast<int>(std::ceil((tf - sm.back().t - w_out) / span)));
+      const int r_hi = static_cast<int>(std::floor((tf - sm.front().t + w_in) / span));
+      for (int r = r_lo; r <= r_hi; ++r) emit(tr, tf - r * span, r, tr.id + (r % slots_) * n);
+    }
   }
 }
 

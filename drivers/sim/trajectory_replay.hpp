@@ -12,6 +12,21 @@
 // t_sim = time_offset + time_scale * (t_file - t_file_first): a pedestrian appears at its first
 // sample, leaves after its last, and is interpolated linearly in between. Replayed pedestrians do
 // not react to the car.
+//
+// Walk-in / walk-out (walk_in_s, walk_out_s > 0): a recording starts and ends its tracks at the edge
+// of the area its camera saw, so a crowd placed on a route would make people materialise next to the
+// car (and a looped clip restart them all at once). With a walk-in, a pedestrian walks the walk_in_s
+// before its first sample in a straight line onto it, with its entry velocity (the displacement over
+// its first second of samples); with a walk-out it keeps its exit velocity for walk_out_s after its
+// last. A track that starts (ends) standing walks in (out) at kReplayWalkPace along its overall
+// displacement, or radially from (to) the centre of the recording when it has none. In a looped clip
+// each repetition walks in and out on its own, so two repetitions of one track can be present at
+// once; repetition r of track i has the id id_base + i + (r mod slots) * tracks, slots being the most
+// repetitions that can overlap. 0 and 0 = the recording as it is (appear / leave).
+//
+// Spawn clearance (spawn_clearance_m > 0): a pedestrian (a repetition of a track) whose first position
+// in the world (the walk-in's start, or its first sample) is closer than this to the car's footprint
+// is left out until that repetition ends: nobody materialises beside the car. 0 = off.
 #include <map>
 #include <memory>
 #include <string>
@@ -50,7 +65,14 @@ struct ReplayPlacement {
   double time_scale = 1.0;     // sim seconds per file second (> 0)
   double radius = 0.25;        // m
   bool loop = false;           // restart when the file ends
+  double walk_in_s = 0.0;      // s (sim), walking onto the first sample; 0 = appear there
+  double walk_out_s = 0.0;     // s (sim), walking on after the last sample; 0 = leave there
+  double spawn_clearance_m = 0.0;  // m, no appearance this close to the car's footprint; 0 = off
 };
+
+// Pace (m/s, sim) of a walk-in or walk-out of a track that starts or ends standing.
+inline constexpr double kReplayWalkPace = 1.0;
+
 
 class ReplayCrowd final : public PedestrianSource {
  public:
@@ -59,16 +81,24 @@ class ReplayCrowd final : public PedestrianSource {
   void step(double t, double dt, const World& world, const CarView& car, const std::vector<Pedestrian>& others) override;
   void appendActive(std::vector<Pedestrian>* out) const override;
   std::size_t trackCount() const { return tracks_.size(); }
+  // Repetitions left out so far because they would have appeared within spawn_clearance_m of the car.
+  std::size_t spawnsLeftOut() const override { return left_out_; }
 
  private:
   struct Track {
     int id;
     const std::vector<TrackSample>* samples;
-    std::size_t cursor = 0;
+    Vec2 v_in = Vec2::Zero(), v_out = Vec2::Zero();  // file frame, file m per file s
+    int started = -1;               // the latest repetition that has appeared (or was left out)
+    std::vector<int> left_out;      // repetitions left out by the spawn clearance (the recent ones)
   };
+  // Position and velocity (file frame, file units) of a track at file time tf, if present then.
+  bool stateAt(const Track& tr, double tf, Vec2* p, Vec2* v) const;
   std::shared_ptr<const TrajectorySet> set_;
   ReplayPlacement place_;
   std::vector<Track> tracks_;
+  int slots_ = 1;  // repetitions of a looped clip that can be present at once
+  std::size_t left_out_ = 0;
   std::vector<Pedestrian> active_;
 };
 

@@ -84,7 +84,7 @@ ScenarioConfig parse(const YamlView& doc, const std::string& path) {
     if (auto rs = peds->optional("replay")) {
       for (const auto& r : rs->items()) {
         r.rejectUnknown({"format", "file", "seconds_per_frame", "fps", "offset", "rotation_deg", "time_offset",
-                         "time_scale", "radius", "loop"});
+                         "time_scale", "radius", "loop", "walk_in_s", "walk_out_s", "spawn_clearance_m"});
         ReplaySourceConfig rc;
         rc.format = r.oneOf("format", "eth_ucy", {"eth_ucy", "vci_csv"});
         rc.file = resolvePath(c.dir, r.string("file"));
@@ -94,6 +94,9 @@ ScenarioConfig parse(const YamlView& doc, const std::string& path) {
         rc.placement.time_scale = r.number("time_scale", 1.0, 0.01, 100.0);
         rc.placement.radius = r.number("radius", 0.25, 0.05, 2.0);
         rc.placement.loop = r.boolean("loop", false);
+        rc.placement.walk_in_s = r.number("walk_in_s", 0.0, 0.0, 60.0);  // 0 = appear at the first sample
+        rc.placement.walk_out_s = r.number("walk_out_s", 0.0, 0.0, 60.0);
+        rc.placement.spawn_clearance_m = r.number("spawn_clearance_m", 0.0, 0.0, 100.0);  // 0 = off
         Result<sim::TrajectorySet> set = rc.format == "eth_ucy"
                                              ? sim::loadEthUcy(rc.file, r.number("seconds_per_frame", 1e-4, 10.0))
                                              : sim::loadVciCsv(rc.file, r.number("fps", 0.1, 1000.0));

@@ -207,6 +207,7 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
                      {"pedestrian_at_fault_within_stopping", col.pedestrianAtFaultWithinStopping()}};
   auto clr = [](double v) { return v < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
   m["min_clearance_m"] = {{"pedestrian", clr(col.minPedestrianClearance())}, {"static", clr(col.minStaticClearance())}};
+  m["pedestrian_spawns_left_out"] = simulation.spawnsLeftOut();
   m["end_reason"] = end_reason;
   m["odometry_drift_m"] = [&] {
     const Pose2 odom_in_map = sc.sim.initial.pose() * simulation.odometryPose().odom_from_vehicle;

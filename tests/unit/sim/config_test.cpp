@@ -82,6 +82,15 @@ TEST(SimConfig, ScenarioErrorsAreNamedAndNothingStarts) {
   EXPECT_NE(r.error().message.find("bisnav_bad_scn.yaml:7"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("/nonexistent/peds.txt"), std::string::npos) << r.error().message;
 
+  const std::string h = writeTemp("bisnav_bad_walk.yaml",
+                                  "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
+                                      "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n  pedestrians:\n    replay:\n"
+                                      "      - {format: eth_ucy, file: /nonexistent/peds.txt, seconds_per_frame: 0.04, walk_in_s: -2}\n"
+                                      "  driver: {type: manual, route: [[0, 0], [1, 1]]}\n");
+  r = loadScenarioFile(h);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("walk_in_s"), std::string::npos) << r.error().message;
+
   const std::string g = writeTemp("bisnav_bad_drv.yaml",
                                   "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
                                       "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n"
