@@ -1,6 +1,8 @@
 // bisnav sim — the headless scenario runner (issue 3).
-//   bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json]
-//   bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json]
+//   bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json] [replay options]
+//   bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json] [replay options]
+// Replay options override every replay entry of the scenario (docs/simulator.md): --replay-walk S sets
+// walk_in_s and walk_out_s to S, --spawn-clearance M sets spawn_clearance_m to M.
 // run prints the metrics object (scenario_runner.hpp); batch runs seeds S..S+N-1 (S = 1) and
 // summarises every numeric metric generically (mean, min, max, p50, and the seeds of min and max)
 // and every boolean metric as a rate (with the seeds where it was false). Nested objects are
@@ -76,8 +78,24 @@ nlohmann::json summarise(const std::vector<std::pair<std::uint64_t, nlohmann::js
 
 int usage(const std::string& why) {
   std::fprintf(stderr, "bisnav sim: %s\nusage: bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json]\n"
-                       "       bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json]\n", why.c_str());
+                       "       bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json]\n"
+                       "  replay options (both): [--replay-walk S (0..60 s)] [--spawn-clearance M (0..100 m)]\n", why.c_str());
   return 2;
+}
+
+// --replay-walk / --spawn-clearance onto every replay entry of `sc` (range errors name the option).
+void applyReplayOptions(const Args& args, ScenarioConfig* sc) {
+  auto number = [&](const char* name, double hi) {
+    const double v = args.num(name, 0.0);
+    if (!(v >= 0.0 && v <= hi)) throw UsageError(std::string("--") + name + " must be in [0, " + std::to_string(static_cast<int>(hi)) + "]");
+    return v;
+  };
+  for (auto& r : sc->replays) {
+    if (args.has("replay-walk")) r.placement.walk_in_s = r.placement.walk_out_s = number("replay-walk", 60.0);
+    if (args.has("spawn-clearance")) r.placement.spawn_clearance_m = number("spawn-clearance", 100.0);
+  }
+  if (sc->replays.empty() && (args.has("replay-walk") || args.has("spawn-clearance")))
+    throw UsageError("the scenario has no replayed pedestrians for --replay-walk / --spawn-clearance");
 }
 
 }  // namespace
@@ -90,7 +108,7 @@ int cmdSim(int argc, char** argv) {
     if (pos.size() != 2) return usage("expected one scenario file after '" + pos[0] + "'");
     const std::string& file = pos[1];
     if (pos[0] == "run") {
-      args.allowOnly({"seed", "realtime", "log", "json"});
+      args.allowOnly({"seed", "realtime", "log", "json", "replay-walk", "spawn-clearance"});
       RunOptions opt;
       if (args.has("seed")) {
         const long s = args.integer("seed", 1);
@@ -108,7 +126,13 @@ int cmdSim(int argc, char** argv) {
         }
         opt.log = &log;
       }
-      auto r = runScenarioFile(file, opt);
+      auto sc = loadScenarioFile(file);
+      if (!sc) {
+        std::fprintf(stderr, "bisnav sim: %s\n", sc.error().toString().c_str());
+        return 1;
+      }
+      applyReplayOptions(args, &*sc);
+      auto r = runScenario(*sc, opt);
       if (!r) {
         std::fprintf(stderr, "bisnav sim: %s\n", r.error().toString().c_str());
         return 1;
@@ -117,7 +141,7 @@ int cmdSim(int argc, char** argv) {
       return 0;
     }
     if (pos[0] == "batch") {
-      args.allowOnly({"seeds", "seed0", "json"});
+      args.allowOnly({"seeds", "seed0", "json", "replay-walk", "spawn-clearance"});
       const long n = args.integer("seeds", 0);
       if (n < 1 || n > 100000) throw UsageError("--seeds N must be in [1, 100000]");
       const long s0 = args.integer("seed0", 1);
@@ -127,6 +151,7 @@ int cmdSim(int argc, char** argv) {
         std::fprintf(stderr, "bisnav sim: %s\n", sc.error().toString().c_str());
         return 1;
       }
+      applyReplayOptions(args, &*sc);
       std::vector<std::pair<std::uint64_t, nlohmann::json>> runs;
       for (long k = 0; k < n; ++k) {
         RunOptions opt;

@@ -1,0 +1,63 @@
+// Runs the real `bisnav sim run` with the replay options (--replay-walk, --spawn-clearance) on a
+// one-pedestrian scenario written here, and their bad values (exit 2, one line naming the option).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/unit/cli/cli_run.hpp"
+
+namespace bisnav {
+namespace {
+
+using test::CliRun;
+using test::runCli;
+
+// The car starts at (5, 9.5) facing east (front bumper x = 6.55) and creeps (0.1 m/s); one pedestrian (radius
+// 0.25) walks east 1 m/s from (8, 9.5), his first sample at t = 1 s: as recorded he appears about 1.1 m
+// from the footprint; with a 3 s walk-in he is already at (7, 9.5) when the run starts, 0.2 m from it.
+std::string scenario() {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string peds = (dir / "bisnav_cli_sim_peds.txt").string();
+  std::ofstream(peds) << "0 1 8 9.5\n25 1 9 9.5\n50 1 10 9.5\n";
+  const std::string cwd = std::filesystem::current_path().string();
+  const std::string f = (dir / "bisnav_cli_sim.yaml").string();
+  std::ofstream(f) << "scenario:\n  world: " << cwd << "/config/worlds/carpark.yaml\n  vehicle: " << cwd
+                   << "/config/vehicle/cycab.yaml\n  duration: 4\n  start: {x: 5, y: 9.5, theta_deg: 0}\n"
+                   << "  pedestrians:\n    replay:\n      - {format: eth_ucy, file: " << peds
+                   << ", seconds_per_frame: 0.04, time_offset: 1}\n"
+                   << "  driver: {type: manual, speed: 0.1, route: [[5, 9.5], [9, 9.5]]}\n";
+  return f;
+}
+
+int leftOut(const std::string& options) {
+  const CliRun r = runCli("sim run " + scenario() + " --json " + options);
+  EXPECT_EQ(r.code, 0) << r.out;
+  if (r.code != 0) return -1;
+  return nlohmann::json::parse(r.out)["pedestrian_spawns_left_out"].get<int>();
+}
+
+TEST(CliSim, ReplayOptionsOverrideEveryReplayEntry) {
+  EXPECT_EQ(leftOut(""), 0);
+  EXPECT_EQ(leftOut("--spawn-clearance 0.5"), 0);                  // appears 1.1 m from the footprint
+  EXPECT_EQ(leftOut("--spawn-clearance 0.5 --replay-walk 3"), 1);  // would appear 0.2 m from it
+  EXPECT_EQ(leftOut("--spawn-clearance 2"), 1);
+}
+
+TEST(CliSim, BadReplayOptionsNameTheOption) {
+  const std::string f = scenario();
+  CliRun r = runCli("sim run " + f + " --replay-walk -1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--replay-walk must be in [0, 60]"), std::string::npos) << r.out;
+  r = runCli("sim batch " + f + " --seeds 1 --spawn-clearance abc");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--spawn-clearance"), std::string::npos) << r.out;
+  r = runCli("sim run config/scenarios/exec_static.yaml --replay-walk 2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("no replayed pedestrians"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace bisnav
