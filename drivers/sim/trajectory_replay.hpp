@@ -73,10 +73,9 @@ struct ReplayPlacement {
 // Pace (m/s, sim) of a walk-in or walk-out of a track that starts or ends standing.
 inline constexpr double kReplayWalkPace = 1.0;
 
-
 class ReplayCrowd final : public PedestrianSource {
  public:
-  // id_base: ids in the simulation are id_base + index of the track.
+  // id_base: ids in the simulation are id_base + index of the track (+ a repetition slot, above).
   ReplayCrowd(std::shared_ptr<const TrajectorySet> set, ReplayPlacement placement, int id_base);
   void step(double t, double dt, const World& world, const CarView& car, const std::vector<Pedestrian>& others) override;
   void appendActive(std::vector<Pedestrian>* out) const override;

@@ -124,49 +124,58 @@ TEST(SimReplay, PlacementInterpolationAppearAndLeave) {
 }
 
 
-std::vector<Pedestrian> at(ReplayCrowd& crowd, const World& w, double t) {
+// A crowd of the ETH/UCY text (0.1 s per frame id), id_base 100, in an empty world (emptyWorld()).
+std::unique_ptr<ReplayCrowd> crowdOf(const std::string& text, const ReplayPlacement& pl) {
+  auto r = parseEthUcy(text, "t.txt", 0.1);
+  EXPECT_TRUE(r.ok()) << r.error().toString();
+  if (!r.ok()) return nullptr;
+  return std::make_unique<ReplayCrowd>(std::make_shared<const TrajectorySet>(std::move(*r)), pl, 100);
+}
+
+const World& emptyWorld() {
+  static const auto w = World::create(WorldSpec{});
+  return **w;
+}
+
+std::vector<Pedestrian> at(ReplayCrowd& crowd, double t, const CarView& car = {}) {
   std::vector<Pedestrian> out;
-  crowd.step(t, 0.05, w, {}, {});
+  crowd.step(t, 0.05, emptyWorld(), car, {});
   crowd.appendActive(&out);
   return out;
 }
 
 TEST(SimReplay, WalkInAndWalkOutContinueTheEndVelocities) {
   // Track 1 walks 1 m/s along x for t 0..2 s; track 2 stands at (20, 0) for 2 s.
-  auto r = parseEthUcy("0 1 0 0\n10 1 1 0\n20 1 2 0\n0 2 20 0\n20 2 20 0\n", "w.txt", 0.1);
-  ASSERT_TRUE(r.ok());
   ReplayPlacement pl;
   pl.time_offset = 10.0;
   pl.walk_in_s = 1.0;
   pl.walk_out_s = 1.5;
-  ReplayCrowd crowd(std::make_shared<const TrajectorySet>(std::move(*r)), pl, 100);
-  WorldSpec ws;
-  auto w = World::create(ws);
-  ASSERT_TRUE(w.ok());
-  EXPECT_TRUE(at(crowd, **w, 8.9).empty());  // before the walk-in
-  auto p = at(crowd, **w, 9.5);               // walking in: 0.5 s before the first sample
+  auto crowd = crowdOf("0 1 0 0\n10 1 1 0\n20 1 2 0\n0 2 20 0\n20 2 20 0\n", pl);
+  ASSERT_TRUE(crowd);
+  EXPECT_TRUE(at(*crowd, 8.9).empty());  // before the walk-in
+  auto p = at(*crowd, 9.5);              // walking in: 0.5 s before the first sample
   ASSERT_EQ(p.size(), 2u);
   EXPECT_NEAR(p[0].position.x(), -0.5, 1e-9);
   EXPECT_NEAR(p[0].velocity.x(), 1.0, 1e-9);
   // The standing track walks in at the walk pace from outside the recording (the centre is x = 10).
   EXPECT_NEAR(p[1].position.x(), 20.0 + 0.5 * kReplayWalkPace, 1e-9);
   EXPECT_NEAR(p[1].velocity.x(), -kReplayWalkPace, 1e-9);
-  p = at(crowd, **w, 13.0);  // 1 s after the last sample (t = 12)
+  p = at(*crowd, 13.0);  // 1 s after the last sample (t = 12)
   ASSERT_EQ(p.size(), 2u);
   EXPECT_NEAR(p[0].position.x(), 3.0, 1e-9);
   EXPECT_NEAR(p[1].position.x(), 21.0, 1e-9);  // walks out away from the centre
-  EXPECT_TRUE(at(crowd, **w, 13.6).empty());   // the walk-out is over
+  EXPECT_TRUE(at(*crowd, 13.6).empty());      // the walk-out is over
 }
 
 // Largest step of one id between consecutive ticks over `seconds` of sim time, and the most
 // pedestrians present at once.
-std::pair<double, std::size_t> largestStep(ReplayCrowd& crowd, const World& w, double seconds) {
+std::pair<double, std::size_t> largestStep(ReplayCrowd& crowd, double seconds) {
   std::map<int, Vec2> last;
   double worst = 0.0;
   std::size_t most = 0;
   for (double t = 0.0; t < seconds; t += 0.05) {
     std::map<int, Vec2> now;
-    for (const auto& q : at(crowd, w, t)) {
+    for (const auto& q : at(crowd, t)) {
       EXPECT_TRUE(now.emplace(q.id, q.position).second) << "two pedestrians share id " << q.id;
       if (auto it = last.find(q.id); it != last.end()) worst = std::max(worst, (q.position - it->second).norm());
     }
@@ -178,68 +187,51 @@ std::pair<double, std::size_t> largestStep(ReplayCrowd& crowd, const World& w, d
 
 TEST(SimReplay, ALoopedClipWithWalksHasNoTeleportAndDistinctRepetitions) {
   // 1.2 m/s along x for 2 s, looped: without walks the pedestrian jumps 2.4 m back at every restart.
-  auto text = "0 7 0 0\n10 7 1.2 0\n20 7 2.4 0\n";
-  WorldSpec ws;
-  auto w = World::create(ws);
-  ASSERT_TRUE(w.ok());
+  const std::string text = "0 7 0 0\n10 7 1.2 0\n20 7 2.4 0\n";
   ReplayPlacement pl;
   pl.loop = true;
-  {
-    auto r = parseEthUcy(text, "l.txt", 0.1);
-    ASSERT_TRUE(r.ok());
-    ReplayCrowd raw(std::make_shared<const TrajectorySet>(std::move(*r)), pl, 100);
-    const auto [step, most] = largestStep(raw, **w, 10.0);
-    EXPECT_GT(step, 2.0);  // the restart teleport
-    EXPECT_EQ(most, 1u);
-  }
+  auto raw = crowdOf(text, pl);
+  ASSERT_TRUE(raw);
+  const auto [raw_step, raw_most] = largestStep(*raw, 10.0);
+  EXPECT_GT(raw_step, 2.0);  // the restart teleport
+  EXPECT_EQ(raw_most, 1u);
   pl.walk_in_s = 1.5;
   pl.walk_out_s = 1.5;  // a repetition lasts 5 s, one starts every 2 s: up to 3 at once
-  auto r = parseEthUcy(text, "l.txt", 0.1);
-  ASSERT_TRUE(r.ok());
-  ReplayCrowd walked(std::make_shared<const TrajectorySet>(std::move(*r)), pl, 100);
-  const auto [step, most] = largestStep(walked, **w, 10.0);
+  auto walked = crowdOf(text, pl);
+  ASSERT_TRUE(walked);
+  const auto [step, most] = largestStep(*walked, 10.0);
   EXPECT_LE(step, 1.2 * 0.05 + 1e-9);  // every id moves at its walking speed, never jumps
   EXPECT_EQ(most, 3u);
 }
 
-
 TEST(SimReplay, NobodyAppearsWithinTheSpawnClearanceOfTheCar) {
   // Two tracks 0..2 s: one starts 1.0 m from the car's footprint (x = 3), one 6 m away (x = 8).
-  auto text = "0 1 3 0\n20 1 3 2\n0 2 8 0\n20 2 8 2\n";
-  WorldSpec ws;
-  auto w = World::create(ws);
-  ASSERT_TRUE(w.ok());
+  const std::string text = "0 1 3 0\n20 1 3 2\n0 2 8 0\n20 2 8 2\n";
   CarView car;
   car.footprint = {Vec2(-2, -1), Vec2(2, -1), Vec2(2, 1), Vec2(-2, 1)};
   auto ids = [&](ReplayCrowd& crowd, double t) {
-    std::vector<Pedestrian> out;
-    crowd.step(t, 0.05, **w, car, {});
-    crowd.appendActive(&out);
     std::vector<int> v;
-    for (const auto& q : out) v.push_back(q.id);
+    for (const auto& q : at(crowd, t, car)) v.push_back(q.id);
     return v;
   };
   ReplayPlacement pl;
   pl.loop = true;
   pl.spawn_clearance_m = 2.0;
-  {
-    auto r = parseEthUcy(text, "s.txt", 0.1);
-    ASSERT_TRUE(r.ok());
-    ReplayCrowd crowd(std::make_shared<const TrajectorySet>(std::move(*r)), pl, 100);
-    EXPECT_EQ(ids(crowd, 0.0), std::vector<int>{101});  // 1.0 - 0.25 m < 2 m: left out
-    EXPECT_EQ(ids(crowd, 1.0), std::vector<int>{101});  // ... for the whole repetition, though now farther
-    EXPECT_EQ(crowd.spawnsLeftOut(), 1u);
-    car.footprint = {Vec2(-12, -1), Vec2(-8, -1), Vec2(-8, 1), Vec2(-12, 1)};  // the car has gone
-    EXPECT_EQ(ids(crowd, 2.5), (std::vector<int>{100, 101}));  // the next repetition appears
-    EXPECT_EQ(crowd.spawnsLeftOut(), 1u);
-  }
+  auto crowd = crowdOf(text, pl);
+  ASSERT_TRUE(crowd);
+  EXPECT_EQ(ids(*crowd, 0.0), std::vector<int>{101});  // 1.0 - 0.25 m < 2 m: left out
+  EXPECT_EQ(ids(*crowd, 1.0), std::vector<int>{101});  // ... for the whole repetition, though now farther
+  EXPECT_EQ(crowd->spawnsLeftOut(), 1u);
+  car.footprint = {Vec2(-12, -1), Vec2(-8, -1), Vec2(-8, 1), Vec2(-12, 1)};  // the car has gone
+  EXPECT_EQ(ids(*crowd, 2.5), (std::vector<int>{100, 101}));  // the next repetition appears
+  EXPECT_EQ(crowd->spawnsLeftOut(), 1u);
+
   car.footprint = {Vec2(-2, -1), Vec2(2, -1), Vec2(2, 1), Vec2(-2, 1)};
   pl.spawn_clearance_m = 0.5;
-  auto r = parseEthUcy(text, "s.txt", 0.1);
-  ASSERT_TRUE(r.ok());
-  ReplayCrowd crowd(std::make_shared<const TrajectorySet>(std::move(*r)), pl, 100);
-  EXPECT_EQ(ids(crowd, 0.0), (std::vector<int>{100, 101}));
-  EXPECT_EQ(crowd.spawnsLeftOut(), 0u);
+  auto near = crowdOf(text, pl);
+  ASSERT_TRUE(near);
+  EXPECT_EQ(ids(*near, 0.0), (std::vector<int>{100, 101}));
+  EXPECT_EQ(near->spawnsLeftOut(), 0u);
 }
 
 }  // namespace
