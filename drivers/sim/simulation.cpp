@@ -30,6 +30,7 @@ Simulation::Simulation(std::shared_ptr<const World> world, std::shared_ptr<const
       odometry_(model_, cfg_.odometry, streamSeed(cfg_.seed, 2)),
       laser_(laserWithPose(cfg_.laser, *model_, cfg_.laser_pose_set), streamSeed(cfg_.seed, 3)),
       collisions_(cfg_.moving_speed) {
+  if (cfg_.rear_laser) rear_laser_.emplace(*cfg_.rear_laser, streamSeed(cfg_.seed, 7));
   collisions_.setStoppingDecel(model_->params().limits.a_max);  // the drive's acceleration saturation
   history_.emplace_back(0.0, cfg_.initial.pose());
   odometry_.measure(0.0, cfg_.initial.v, cfg_.initial.phi);
@@ -62,6 +63,7 @@ Pose2 Simulation::poseAt(double t) const {
 
 void Simulation::step(const Command& cmd, double dt) {
   new_scans_.clear();
+  new_rear_scans_.clear();
   if (!(dt > 0.0)) return;
   dt_ = dt;
   const Pose2 before = vehicle_.state().pose();
@@ -83,14 +85,18 @@ void Simulation::step(const Command& cmd, double dt) {
   collisions_.update(t_, car.footprint, s.v, *world_, peds_);
   odometry_.measure(t_, s.v, s.phi);
 
-  const double period = laser_.config().period;
-  const double sweep = laser_.sweepTime();
-  while (static_cast<double>(next_scan_) * period + sweep <= t_ + 1e-9) {
-    const double stamp = static_cast<double>(next_scan_) * period;
-    auto scan = std::make_shared<LaserScan>(laser_.scan(stamp, [this](double tt) { return poseAt(tt); }, *world_, peds_));
-    latest_scan_ = scan;
-    new_scans_.push_back(std::move(scan));
-    ++next_scan_;
+  produceScans(laser_, &next_scan_, &new_scans_);
+  if (!new_scans_.empty()) latest_scan_ = new_scans_.back();
+  if (rear_laser_) produceScans(*rear_laser_, &next_rear_scan_, &new_rear_scans_);
+}
+
+void Simulation::produceScans(SimLaser& laser, std::uint64_t* next, std::vector<std::shared_ptr<const LaserScan>>* out) {
+  const double period = laser.config().period;
+  const double sweep = laser.sweepTime();
+  while (static_cast<double>(*next) * period + sweep <= t_ + 1e-9) {
+    const double stamp = static_cast<double>(*next) * period;
+    out->push_back(std::make_shared<LaserScan>(laser.scan(stamp, [this](double tt) { return poseAt(tt); }, *world_, peds_)));
+    ++*next;
   }
 }
 

@@ -35,6 +35,9 @@ struct SimulationConfig {
   VehicleState initial;          // true start (map frame)
   LaserConfig laser;             // vehicle_from_laser is taken from the vehicle params unless laser_pose_set
   bool laser_pose_set = false;
+  // An optional second laser (e.g. on the rear bumper facing back; its mount in vehicle_from_laser):
+  // scans of its own (newRearScans), its own noise stream; the front laser's are unchanged by it.
+  std::optional<LaserConfig> rear_laser;
   OdometryNoiseConfig odometry;
   ActuatorConfig actuators;
   std::uint64_t seed = 1;
@@ -59,6 +62,8 @@ class Simulation {
   // Scans completed during the last step (usually 0 or 1), oldest first.
   const std::vector<std::shared_ptr<const LaserScan>>& newScans() const { return new_scans_; }
   std::shared_ptr<const LaserScan> latestScan() const { return latest_scan_; }
+  // The second laser's scans completed during the last step (empty without one).
+  const std::vector<std::shared_ptr<const LaserScan>>& newRearScans() const { return new_rear_scans_; }
   const std::vector<Pedestrian>& pedestrians() const { return peds_; }
   // Summed over the sources (replays with a spawn clearance).
   std::size_t spawnsLeftOut() const;
@@ -79,6 +84,7 @@ class Simulation {
   SimVehicle vehicle_;
   SimOdometry odometry_;
   SimLaser laser_;
+  std::optional<SimLaser> rear_laser_;
   CollisionMonitor collisions_;
   std::vector<std::unique_ptr<PedestrianSource>> sources_;
   std::vector<Pedestrian> peds_;
@@ -89,6 +95,10 @@ class Simulation {
   double dt_ = 0.05;
   std::uint64_t ticks_ = 0;
   std::uint64_t next_scan_ = 0;  // index of the next scan
+  std::vector<std::shared_ptr<const LaserScan>> new_rear_scans_;
+  std::uint64_t next_rear_scan_ = 0;
+  // Every scan of `laser` whose sweep has ended by t_, from index *next on, appended to *out.
+  void produceScans(SimLaser& laser, std::uint64_t* next, std::vector<std::shared_ptr<const LaserScan>>* out);
   double distance_ = 0.0;
 };
 

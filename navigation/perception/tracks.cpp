@@ -5,7 +5,7 @@
 
 namespace bisnav {
 
-MovingObstacleTracker::MovingObstacleTracker(const TrackerOptions& o) : opt_(o) {
+MovingObstacleTracker::MovingObstacleTracker(const TrackerOptions& o) : opt_(o), next_id_(std::max<std::uint32_t>(o.first_id, 1)) {
   opt_.max_points = std::max(opt_.max_points, 16);
   opt_.max_tracks = std::max(opt_.max_tracks, 1);
   opt_.min_cluster_points = std::max(opt_.min_cluster_points, 1);

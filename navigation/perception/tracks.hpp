@@ -47,6 +47,7 @@ struct TrackerOptions {
   double min_distance = 0.05;       // m
   int max_points = 2048;
   int max_tracks = 64;
+  std::uint32_t first_id = 1;       // ids count up from here (a second laser's tracker keeps its ids apart)
 };
 
 struct Track {

@@ -414,6 +414,7 @@ class AutonomousDriver final : public ScenarioDriver {
       ready_.reset();
     }
     clock_.set(in.t);
+    if (in.rear_scan) runner_->observeAuxScan(*in.rear_scan);
     const Command cmd = runner_->tick(in.dt, in.odometry, in.odometry_pose, in.scan);
     const TickTelemetry& tel = runner_->lastTelemetry();
     if (in.scan) recent_scans_.add(std::make_shared<const LaserScan>(*in.scan), tel.pose);  // for replans

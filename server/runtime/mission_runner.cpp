@@ -76,6 +76,11 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
       selector_(options.selector),
       avoidance_(avoidanceFor(options.avoidance, options.limits, options.sectors)),
       tracker_(options.tracker),
+      aux_tracker_([&] {
+        TrackerOptions o = options.tracker;
+        o.first_id = 1u << 30;  // the front tracker's ids stay below
+        return o;
+      }()),
       blind_(blindZoneFittedTo(options.blind_zone, options.limits.a_max, options.speed_servo.tau_s), box_.x_min,
              box_.half_width),
       governor_([&] {
@@ -100,6 +105,10 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
   sectors_relieved_ = sectors_;
   unmapped_scan_.ranges.reserve(4096);  // the scan copy for the tracker (static relief): no allocation per tick
   unmapped_scan_.intensities.reserve(4096);
+  for (LaserScan* s : {&aux_scan_, &unmapped_aux_}) {
+    s->ranges.reserve(4096);
+    s->intensities.reserve(4096);
+  }
   near_map_.resize(static_cast<std::size_t>(kNearCapacity));  // the creep's scan points: fixed capacity
   near_vehicle_.resize(static_cast<std::size_t>(kNearCapacity));
   want_distribution_.store(opt_.publish_distribution);
@@ -163,6 +172,11 @@ Command MissionRunner::stopCommand(StopReason r, double dt) {
   tel_.applied = lc.command;
   tel_.limiter_flags = lc.flags;
   return lc.command;
+}
+
+void MissionRunner::observeAuxScan(const LaserScan& scan) {
+  aux_scan_ = scan;
+  aux_pending_ = true;
 }
 
 Command MissionRunner::tick(double dt, const OdometrySample& odo, const OdometryPose& odo_pose, const LaserScan* scan) {
@@ -235,6 +249,19 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     near_count_ = 0;
     for (std::size_t i = 0; i < scan->size() && near_count_ < kNearCapacity; ++i)
       if (scan->valid(i) && scan->ranges[i] < kNearRange) near_map_[static_cast<std::size_t>(near_count_++)] = pose * scan->pointInVehicle(i);
+  }
+  // A second laser (observeAuxScan): tracking and the memories only, not the sectors.
+  if (aux_pending_) {
+    aux_pending_ = false;
+    const LaserScan* tracked = &aux_scan_;
+    if (static_map_) {
+      removeMappedReturns(aux_scan_, pose, *static_map_, opt_.static_relief, unmapped_aux_);
+      tracked = &unmapped_aux_;
+    }
+    aux_tracker_.update(*tracked, pose);
+    blind_.observe(aux_tracker_, now);
+    blind_.forgetSeenFree(aux_scan_, pose, aux_scan_.vehicle_from_laser, now);
+    seen_free_.observe(aux_scan_, pose, aux_scan_.vehicle_from_laser);
   }
   // The avoidance input is chosen after the selector (step 6): relieved sectors only while the car is on
   // its plan (flat mode), the raw ones once it has left it (TTB / frozen: dodging, or off the path the

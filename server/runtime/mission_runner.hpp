@@ -181,6 +181,14 @@ class MissionRunner {
   void offerTrajectory(std::shared_ptr<const Trajectory> trajectory);
   // One control tick. dt: control period (s). Returns the command to send.
   Command tick(double dt, const OdometrySample& odometry, const OdometryPose& odometry_pose, const LaserScan* scan);
+  // A scan of a second laser (e.g. one on the rear bumper facing back; its mount in scan.vehicle_from_laser),
+  // used at the next tick for what the front laser cannot see: its returns (without those the static map
+  // explains) are tracked by a tracker of their own, whose pedestrians enter the blind-zone memory (so the
+  // governor's reverse and side checks and the reverse cap hold for people behind and beside the car), and
+  // it marks space seen free (seen-free memory) and clears remembered sightings it looks through. It does
+  // not enter the avoidance's sectors (paper §3: the front laser's field). Optional: without it nothing
+  // changes. Control thread, before tick(); copies the scan (allocates only when a scan is larger than any before).
+  void observeAuxScan(const LaserScan& scan);
 
   TickTelemetry latestTelemetry() const;
   const TickTelemetry& lastTelemetry() const { return tel_; }  // control thread only
@@ -190,6 +198,7 @@ class MissionRunner {
   // constant-velocity prediction (off: every tracked pedestrian is predicted standing, with the accel bound).
   void setPrediction(bool on) {
     tracker_.setPredict(on);
+    aux_tracker_.setPredict(on);
     governor_.setUseVelocity(on);
   }
   // The static map the plans are made on (navigation/avoidance/static_relief.hpp): returns it explains
@@ -230,6 +239,7 @@ class MissionRunner {
   ControlLawSelector selector_;
   BayesianAvoidance avoidance_;
   MovingObstacleTracker tracker_;
+  MovingObstacleTracker aux_tracker_;  // the second laser's (observeAuxScan); ids apart from tracker_'s
   BlindZoneGuard blind_;
   PedestrianGovernor governor_;
   SeenFreeMemory seen_free_;
@@ -250,6 +260,8 @@ class MissionRunner {
   StaticReliefStats relief_stats_;
   double unmapped_near_m_ = 0.0;       // m, nearest unexplained return of the last scan (0 = none known yet / blinded)
   LaserScan unmapped_scan_;           // the scan without the returns the static map explains (tracker input)
+  LaserScan aux_scan_, unmapped_aux_;  // the second laser's latest scan (observeAuxScan) and its unmapped returns
+  bool aux_pending_ = false;          // aux_scan_ not used by a tick yet
   std::vector<Vec2> near_map_;        // returns of the last scan near the car, map frame (creep), capacity fixed
   std::vector<Vec2> near_vehicle_;    // the same in the current R frame, recomputed per tick
   int near_count_ = 0;

@@ -9,9 +9,7 @@
 namespace bisnav {
 namespace {
 
-void parseLaser(const YamlView& l, sim::LaserConfig* c) {
-  l.rejectUnknown({"beams", "fov_deg", "range_min", "range_max", "period", "range_sigma", "intensity_sigma",
-                   "motion_distortion", "sweep_time"});
+void parseLaserKeys(const YamlView& l, sim::LaserConfig* c) {
   c->beams = l.integer("beams", 361, 2, 10000);
   c->fov = rad(l.number("fov_deg", 180.0, 1.0, 360.0));
   c->range_min = l.number("range_min", 0.05, 0.0, 10.0);
@@ -22,6 +20,24 @@ void parseLaser(const YamlView& l, sim::LaserConfig* c) {
   c->intensity_sigma = l.number("intensity_sigma", 0.02, 0.0, 1.0);
   c->motion_distortion = l.boolean("motion_distortion", false);
   c->sweep_time = l.number("sweep_time", 0.0, 0.0, c->period);
+}
+
+void parseLaser(const YamlView& l, sim::LaserConfig* c) {
+  l.rejectUnknown({"beams", "fov_deg", "range_min", "range_max", "period", "range_sigma", "intensity_sigma",
+                   "motion_distortion", "sweep_time"});
+  parseLaserKeys(l, c);
+}
+
+// A second laser: the keys of `laser` plus its mount {x, y, yaw_deg} in the vehicle's R frame (required).
+sim::LaserConfig parseRearLaser(const YamlView& l) {
+  l.rejectUnknown({"beams", "fov_deg", "range_min", "range_max", "period", "range_sigma", "intensity_sigma",
+                   "motion_distortion", "sweep_time", "mount"});
+  const YamlView m = l.child("mount");
+  m.rejectUnknown({"x", "y", "yaw_deg"});
+  sim::LaserConfig c;
+  c.vehicle_from_laser = Pose2{m.number("x", -20.0, 20.0), m.number("y", -20.0, 20.0), rad(m.number("yaw_deg", -360.0, 360.0))};
+  parseLaserKeys(l, &c);
+  return c;
 }
 
 void parseOdometry(const YamlView& o, sim::OdometryNoiseConfig* c) {
@@ -50,7 +66,7 @@ ScenarioConfig parse(const YamlView& doc, const std::string& path) {
   doc.rejectUnknown({"scenario"});
   const YamlView s = doc.child("scenario");
   s.rejectUnknown({"name", "world", "vehicle", "seed", "duration", "control_period", "start", "stop_on_collision", "laser",
-                   "odometry", "actuators", "pedestrians", "driver"});
+                   "rear_laser", "odometry", "actuators", "pedestrians", "driver"});
   ScenarioConfig c;
   c.file = path;
   c.dir = std::filesystem::path(path).parent_path().string();
@@ -76,6 +92,7 @@ ScenarioConfig parse(const YamlView& doc, const std::string& path) {
   c.sim.initial.theta = rad(st.number("theta_deg", 0.0, -360.0, 360.0));
   c.sim.initial.phi = rad(st.number("phi_deg", 0.0, -60.0, 60.0));
   if (auto l = s.optional("laser")) parseLaser(*l, &c.sim.laser);
+  if (auto l = s.optional("rear_laser")) c.sim.rear_laser = parseRearLaser(*l);
   if (auto o = s.optional("odometry")) parseOdometry(*o, &c.sim.odometry);
   if (auto a = s.optional("actuators")) parseActuators(*a, &c.sim.actuators);
 

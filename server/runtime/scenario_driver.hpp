@@ -47,6 +47,7 @@ struct DriverTickInput {
   const OdometrySample& odometry;        // this tick's odometry measurement (noisy, biased)
   const OdometryPose& odometry_pose;     // dead-reckoned pose of R from the noisy odometry (odom frame = start pose)
   const LaserScan* scan = nullptr;       // non-null only on ticks where a new scan completed (stamp <= t)
+  const LaserScan* rear_scan = nullptr;  // the same for the scenario's second laser (rear_laser), if any
 };
 
 // A pedestrian as the simulator knows it (map frame).

@@ -122,10 +122,10 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
   const auto max_ticks = static_cast<std::uint64_t>(std::ceil(sc.duration / dt - 1e-9));
   const auto wall0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
-  std::shared_ptr<const LaserScan> pending_scan;
+  std::shared_ptr<const LaserScan> pending_scan, pending_rear_scan;
   std::vector<PedestrianTruth> truth_peds;
   std::string end_reason = "time_limit";
-  std::uint64_t scans = 0;
+  std::uint64_t scans = 0, rear_scans = 0;
   if (opt.log) {
     nlohmann::json head;
     head["type"] = "header";
@@ -142,7 +142,7 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
     for (const auto& p : simulation.pedestrians())
       truth_peds.push_back({p.id, p.position.x(), p.position.y(), p.velocity.x(), p.velocity.y(), p.radius});
     driver->observeTruth(DriverTruth{t, simulation.trueState(), truth_peds, *world});
-    const DriverTickInput in{t, dt, simulation.odometry(), simulation.odometryPose(), pending_scan.get()};
+    const DriverTickInput in{t, dt, simulation.odometry(), simulation.odometryPose(), pending_scan.get(), pending_rear_scan.get()};
     const Command cmd = driver->tick(in);
     if (opt.log) {
       nlohmann::json line = tickLine(simulation, cmd);
@@ -155,6 +155,9 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
     }
     simulation.step(cmd, dt);
     pending_scan.reset();
+    pending_rear_scan.reset();
+    rear_scans += simulation.newRearScans().size();
+    if (!simulation.newRearScans().empty()) pending_rear_scan = simulation.newRearScans().back();
     for (const auto& s : simulation.newScans()) {
       ++scans;
       if (opt.log) *opt.log << scanLine(*s).dump() << '\n';
@@ -197,6 +200,7 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
   m["realtime_factor_cpu"] = cpu > 0.0 ? simulation.time() / cpu : 0.0;
   m["ticks"] = simulation.ticks();
   m["scans"] = scans;
+  m["rear_scans"] = rear_scans;  // the second laser's (scenario rear_laser), 0 without one
   m["distance_m"] = simulation.distance();
   m["collisions"] = {{"static", col.staticCollisions()},
                      {"static_at_fault", col.staticAtFault()},

@@ -12,10 +12,19 @@
 namespace bisnav {
 namespace {
 
-std::string runLog(const std::string& file, std::uint64_t seed, double duration, nlohmann::json* metrics = nullptr) {
+std::string runLog(const std::string& file, std::uint64_t seed, double duration, nlohmann::json* metrics = nullptr,
+                   bool rear_laser = false) {
   auto sc = loadScenarioFile(file);
   EXPECT_TRUE(sc.ok()) << sc.error().toString();
   sc->duration = duration;
+  if (rear_laser) {
+    sim::LaserConfig l;
+    l.beams = 271;
+    l.fov = 1.5 * M_PI;
+    l.period = 0.1;
+    l.vehicle_from_laser = Pose2{-0.35, 0.0, M_PI};
+    sc->sim.rear_laser = l;
+  }
   std::ostringstream log;
   RunOptions opt;
   opt.seed = seed;
@@ -25,6 +34,20 @@ std::string runLog(const std::string& file, std::uint64_t seed, double duration,
   EXPECT_TRUE(m.ok()) << m.error().toString();
   if (metrics) *metrics = *m;
   return log.str();
+}
+
+TEST(SimDeterminism, ASecondLaserScansOnItsOwnAndLeavesTheFrontLasersStreamAlone) {
+  // The manual driver ignores scans: with a rear laser the logged run (front scans included) is the same
+  // up to the end line (whose metrics count the rear scans).
+  nlohmann::json with, without;
+  const std::string a = runLog("config/scenarios/aggressive_pedestrians.yaml", 5, 20.0, &with, true);
+  const std::string b = runLog("config/scenarios/aggressive_pedestrians.yaml", 5, 20.0, &without, false);
+  const auto body = [](const std::string& log) { return log.substr(0, log.rfind('\n', log.size() - 2)); };
+  ASSERT_NE(body(a).find("\"type\":\"scan\""), std::string::npos);
+  EXPECT_TRUE(body(a) == body(b)) << "the rear laser changed the front laser's scans or the run";
+  EXPECT_EQ(without["rear_scans"], 0);
+  EXPECT_NEAR(with["rear_scans"].get<double>(), 20.0 / 0.1, 2.0);
+  EXPECT_EQ(with["scans"], without["scans"]);
 }
 
 TEST(SimDeterminism, SameSeedSameLogAggressivePedestrians) {

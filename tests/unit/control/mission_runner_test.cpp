@@ -90,9 +90,11 @@ struct Rig {
   }
 };
 
-Trajectory straightPlan(const VehicleModel& m, double length, double v) {
+// Along +x (direction 1) or backwards along -x (direction -1), heading 0.
+Trajectory straightPlan(const VehicleModel& m, double length_abs, double v, int direction = 1) {
   // Smooth start and stop: s(t) = length * alpha(t / T), alpha = 10u^3 - 15u^4 + 6u^5 (tech-notes §6.3).
-  const double T = 1.875 * length / v;
+  const double T = 1.875 * length_abs / v;
+  const double length = direction * length_abs;
   auto a0 = [](double u) { return u * u * u * (10 - 15 * u + 6 * u * u); };
   auto a1 = [](double u) { return 30 * u * u * (1 - u) * (1 - u); };
   auto a2 = [](double u) { return 60 * u * (1 - u) * (1 - 2 * u); };
@@ -100,7 +102,7 @@ Trajectory straightPlan(const VehicleModel& m, double length, double v) {
   test::FlatLaw law{[=](double t) { return Vec2(length * a0(std::clamp(t / T, 0.0, 1.0)), 0.0); },
                     [=](double t) { return Vec2(length / T * a1(std::clamp(t / T, 0.0, 1.0)), 0.0); },
                     [=](double t) { return Vec2(length / (T * T) * a2(std::clamp(t / T, 0.0, 1.0)), 0.0); },
-                    [=](double t) { return Vec2(length / (T * T * T) * a3(std::clamp(t / T, 0.0, 1.0)), 0.0); }, 1};
+                    [=](double t) { return Vec2(length / (T * T * T) * a3(std::clamp(t / T, 0.0, 1.0)), 0.0); }, direction};
   auto tr = test::sampleTrajectory(m, law, T, 0.05);
   for (auto& s : tr.samples) s.state.theta = 0.0;
   tr.id = 7;
@@ -438,6 +440,49 @@ TEST(MissionRunner, CreepKeepsTheUnseenSidesFromSwingingIntoPeople) {
   EXPECT_TRUE(r.crept);
   EXPECT_GT(r.travelled, 2.0);
   EXPECT_LE(r.creep_side_speed, CreepOptions{}.side_closing_max + 1e-6);
+}
+
+// Reversing 10 m at 1 m/s towards a pedestrian standing 4 m behind the rear bumper, whom the front laser
+// cannot see; optionally with a second laser on the rear bumper (270 deg facing back, a scan every 0.1 s).
+// Returns the smallest gap between his disc and the rear bumper, and the car's speed at the end.
+std::pair<double, double> reverseTowardsAPedestrian(bool rear_laser) {
+  Rig rig;
+  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.0), 0.0, 0.0, 0.0);
+  const Vec2 ped(-4.95, 0.0);  // rear bumper at x = -0.95
+  LaserScan rear;
+  rear.vehicle_from_laser = Pose2{-0.35, 0.0, M_PI};
+  rear.angle_min = -0.75 * M_PI;
+  rear.angle_increment = M_PI / 180;
+  rear.ranges.assign(271, std::nanf(""));
+  const double dt = 0.05;
+  MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), optionsTo(-10.0), rig.clock);
+  runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 10.0, 1.0, -1)));
+  double min_gap = 1e9;
+  for (int n = 0; n < 500 && !runner.arrived(); ++n) {
+    rig.clock.set(n * dt);
+    rig.sense(n * dt);
+    if (rear_laser && n % 2 == 0) {
+      rear.stamp = n * dt;
+      const Vec2 p = (rig.truth.pose() * rear.vehicle_from_laser).inverse() * ped;
+      for (std::size_t i = 0; i < rear.ranges.size(); ++i) {
+        const Vec2 u(std::cos(rear.angle(i)), std::sin(rear.angle(i)));
+        const double b = u.dot(p), disc = b * b - (p.squaredNorm() - 0.09);
+        rear.ranges[i] = (disc >= 0 && b > 0) ? static_cast<float>(b - std::sqrt(disc)) : std::nanf("");
+      }
+      runner.observeAuxScan(rear);
+    }
+    rig.act(runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan), dt);
+    min_gap = std::min(min_gap, (rig.truth.pose() * Vec2(-0.35, 0.0)).x() - ped.x() - 0.3);
+  }
+  return {min_gap, rig.truth.v};
+}
+
+TEST(MissionRunner, ASecondLaserBehindStopsTheReverseBeforeAPedestrianTheFrontOneCannotSee) {
+  const auto [blind_gap, blind_v] = reverseTowardsAPedestrian(false);
+  EXPECT_LT(blind_gap, 0.0);  // one front laser: reverses into him
+  const auto [gap, v] = reverseTowardsAPedestrian(true);
+  EXPECT_GT(gap, 0.2);  // tracked from behind: the reverse cap stops the car before him
+  EXPECT_LT(std::fabs(v), 0.05);
 }
 
 TEST(MissionRunner, NoHeapAllocationInTheTickAfterStartUp) {

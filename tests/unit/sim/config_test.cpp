@@ -91,6 +91,25 @@ TEST(SimConfig, ScenarioErrorsAreNamedAndNothingStarts) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("walk_in_s"), std::string::npos) << r.error().message;
 
+  const std::string m = writeTemp("bisnav_bad_rear.yaml",
+                                  "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
+                                      "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n"
+                                      "  rear_laser: {beams: 271, fov_deg: 270}\n"
+                                      "  driver: {type: manual, route: [[0, 0], [1, 1]]}\n");
+  r = loadScenarioFile(m);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("mount"), std::string::npos) << r.error().message;
+  const std::string ok = writeTemp("bisnav_rear.yaml",
+                                   "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
+                                       "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n"
+                                       "  rear_laser: {beams: 271, fov_deg: 270, mount: {x: -0.35, y: 0, yaw_deg: 180}}\n"
+                                       "  driver: {type: manual, route: [[0, 0], [1, 1]]}\n");
+  r = loadScenarioFile(ok);
+  ASSERT_TRUE(r.ok()) << r.error().toString();
+  ASSERT_TRUE(r->sim.rear_laser.has_value());
+  EXPECT_NEAR(r->sim.rear_laser->vehicle_from_laser.theta, M_PI, 1e-12);
+  EXPECT_EQ(r->sim.rear_laser->beams, 271);
+
   const std::string g = writeTemp("bisnav_bad_drv.yaml",
                                   "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
                                       "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n"
