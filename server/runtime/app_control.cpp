@@ -55,6 +55,7 @@ void AppImpl::controlLoop() {
       }
     } else if (driving && runner) {
       runner->requestDistribution(hub_->avoidanceWanted());
+      if (const auto rear = backend_->newRearScan()) runner->observeAuxScan(*rear);
       cmd = runner->tick(dt, backend_->odometry(), backend_->odometryPose(), new_scan.get());
       const TickTelemetry& tt = runner->lastTelemetry();
       new_mode = tt.stop != StopReason::kNone ? "stop" : std::string(controlModeName(tt.mode));

@@ -82,12 +82,15 @@ class SimBackend final : public ControlBackend {
       const auto& s = sim_->newScans();
       new_scan_ = s.empty() ? nullptr : s.back();
     }
+    const auto& r = sim_->newRearScans();
+    new_rear_scan_ = r.empty() ? nullptr : r.back();
   }
   double time() const override { return sim_->time(); }
   const OdometrySample& odometry() const override { return sim_->odometry(); }
   const OdometryPose& odometryPose() const override { return sim_->odometryPose(); }
   std::shared_ptr<const LaserScan> newScan() const override { return new_scan_; }
   std::shared_ptr<const LaserScan> latestScan() const override { return sick_ ? sick_->latest() : sim_->latestScan(); }
+  std::shared_ptr<const LaserScan> newRearScan() const override { return new_rear_scan_; }
   double speed() const override { return sim_->trueState().v; }
   double phiFront() const override { return sim_->trueState().phi; }
   double phiRear() const override { return sim_->phiRear(); }
@@ -104,7 +107,7 @@ class SimBackend final : public ControlBackend {
  private:
   std::unique_ptr<sim::Simulation> sim_;
   std::unique_ptr<SickInput> sick_;
-  std::shared_ptr<const LaserScan> new_scan_;
+  std::shared_ptr<const LaserScan> new_scan_, new_rear_scan_;
   std::string stale_;
 };
 

@@ -136,5 +136,43 @@ TEST(ControlBackend, ConfigurationErrors) {
   EXPECT_EQ(r.error().message.rfind("backend.can: ", 0), 0u) << r.error().message;
 }
 
+TEST(ControlBackend, TheSimBackendHandsOnTheScenariosSecondLaser) {
+  auto sc = loadScenarioFile("config/scenarios/carpark_mapping_drive.yaml");
+  ASSERT_TRUE(sc.ok()) << sc.error().toString();
+  auto model = *VehicleModel::create(sc->vehicle);
+  auto world = sim::World::create(sc->world);
+  ASSERT_TRUE(world.ok());
+  ServerConfig cfg;
+  cfg.vehicle = "sim", cfg.laser = "sim";
+  ManualClock clock;
+  for (const bool rear_laser : {false, true}) {
+    ScenarioConfig s = *sc;
+    if (rear_laser) {
+      sim::LaserConfig l;
+      l.beams = 271;
+      l.fov = 1.5 * M_PI;
+      l.period = 0.1;
+      l.vehicle_from_laser = Pose2{-0.35, 0.0, M_PI};
+      s.sim.rear_laser = l;
+    }
+    auto b = makeControlBackend(cfg, s, model, *world, clock);
+    ASSERT_TRUE(b.ok()) << b.error().toString();
+    int front = 0, rear = 0;
+    for (int n = 0; n < 40; ++n) {  // 2 s
+      (*b)->act(Command::stop(0.0), 0.05);
+      (*b)->sense();
+      if ((*b)->newScan()) ++front;
+      if (const auto r = (*b)->newRearScan()) {
+        ++rear;
+        EXPECT_EQ(r->size(), 271u);
+        EXPECT_NEAR(r->vehicle_from_laser.theta, M_PI, 1e-12);
+      }
+    }
+    EXPECT_NEAR(front, 14, 1);  // the front laser's 0.14 s either way
+    if (rear_laser) EXPECT_NEAR(rear, 20, 1);  // every 0.1 s
+    else EXPECT_EQ(rear, 0);
+  }
+}
+
 }  // namespace
 }  // namespace bisnav
