@@ -2,13 +2,16 @@
 //   bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json] [replay options]
 //   bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json] [replay options]
 // Replay options override every replay entry of the scenario (docs/simulator.md): --replay-walk S sets
-// walk_in_s and walk_out_s to S, --spawn-clearance M sets spawn_clearance_m to M.
+// walk_in_s and walk_out_s to S, --spawn-clearance M sets spawn_clearance_m to M. --rear-laser adds a
+// second laser on the middle of the rear bumper facing back (271 beams over 270 deg, 20 m, every 0.1 s,
+// sigma 1 cm) unless the scenario has its own rear_laser.
 // run prints the metrics object (scenario_runner.hpp); batch runs seeds S..S+N-1 (S = 1) and
 // summarises every numeric metric generically (mean, min, max, p50, and the seeds of min and max)
 // and every boolean metric as a rate (with the seeds where it was false). Nested objects are
 // flattened to dotted keys ("collisions.pedestrian_at_fault"). wall-clock metrics are summarised
 // too but are the only non-deterministic ones.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -79,12 +82,22 @@ nlohmann::json summarise(const std::vector<std::pair<std::uint64_t, nlohmann::js
 int usage(const std::string& why) {
   std::fprintf(stderr, "bisnav sim: %s\nusage: bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json]\n"
                        "       bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json]\n"
-                       "  replay options (both): [--replay-walk S (0..60 s)] [--spawn-clearance M (0..100 m)]\n", why.c_str());
+                       "  options (both): [--replay-walk S (0..60 s)] [--spawn-clearance M (0..100 m)] [--rear-laser]\n", why.c_str());
   return 2;
 }
 
-// --replay-walk / --spawn-clearance onto every replay entry of `sc` (range errors name the option).
-void applyReplayOptions(const Args& args, ScenarioConfig* sc) {
+// --replay-walk / --spawn-clearance onto every replay entry of `sc` (range errors name the option),
+// --rear-laser.
+void applyScenarioOptions(const Args& args, ScenarioConfig* sc) {
+  if (args.flag("rear-laser") && !sc->sim.rear_laser) {
+    sim::LaserConfig l;
+    l.beams = 271;
+    l.fov = 1.5 * M_PI;
+    l.range_max = 20.0;
+    l.period = 0.1;
+    l.vehicle_from_laser = Pose2{FootprintBox::of(sc->vehicle.footprint).x_min, 0.0, M_PI};
+    sc->sim.rear_laser = l;
+  }
   auto number = [&](const char* name, double hi) {
     const double v = args.num(name, 0.0);
     if (!(v >= 0.0 && v <= hi)) throw UsageError(std::string("--") + name + " must be in [0, " + std::to_string(static_cast<int>(hi)) + "]");
@@ -102,13 +115,13 @@ void applyReplayOptions(const Args& args, ScenarioConfig* sc) {
 
 int cmdSim(int argc, char** argv) {
   try {
-    const Args args(argc, argv, {"realtime", "json"});
+    const Args args(argc, argv, {"realtime", "json", "rear-laser"});
     const auto& pos = args.positional();
     if (pos.empty()) return usage("missing sub-command (run | batch)");
     if (pos.size() != 2) return usage("expected one scenario file after '" + pos[0] + "'");
     const std::string& file = pos[1];
     if (pos[0] == "run") {
-      args.allowOnly({"seed", "realtime", "log", "json", "replay-walk", "spawn-clearance"});
+      args.allowOnly({"seed", "realtime", "log", "json", "replay-walk", "spawn-clearance", "rear-laser"});
       RunOptions opt;
       if (args.has("seed")) {
         const long s = args.integer("seed", 1);
@@ -131,7 +144,7 @@ int cmdSim(int argc, char** argv) {
         std::fprintf(stderr, "bisnav sim: %s\n", sc.error().toString().c_str());
         return 1;
       }
-      applyReplayOptions(args, &*sc);
+      applyScenarioOptions(args, &*sc);
       auto r = runScenario(*sc, opt);
       if (!r) {
         std::fprintf(stderr, "bisnav sim: %s\n", r.error().toString().c_str());
@@ -141,7 +154,7 @@ int cmdSim(int argc, char** argv) {
       return 0;
     }
     if (pos[0] == "batch") {
-      args.allowOnly({"seeds", "seed0", "json", "replay-walk", "spawn-clearance"});
+      args.allowOnly({"seeds", "seed0", "json", "replay-walk", "spawn-clearance", "rear-laser"});
       const long n = args.integer("seeds", 0);
       if (n < 1 || n > 100000) throw UsageError("--seeds N must be in [1, 100000]");
       const long s0 = args.integer("seed0", 1);
@@ -151,7 +164,7 @@ int cmdSim(int argc, char** argv) {
         std::fprintf(stderr, "bisnav sim: %s\n", sc.error().toString().c_str());
         return 1;
       }
-      applyReplayOptions(args, &*sc);
+      applyScenarioOptions(args, &*sc);
       std::vector<std::pair<std::uint64_t, nlohmann::json>> runs;
       for (long k = 0; k < n; ++k) {
         RunOptions opt;

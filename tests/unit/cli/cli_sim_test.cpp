@@ -46,6 +46,16 @@ TEST(CliSim, ReplayOptionsOverrideEveryReplayEntry) {
   EXPECT_EQ(leftOut("--spawn-clearance 2"), 1);
 }
 
+TEST(CliSim, RearLaserAddsASecondLasersScans) {
+  for (const bool rear : {false, true}) {
+    const CliRun r = runCli("sim run " + scenario() + " --json" + (rear ? " --rear-laser" : ""));
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    if (rear) EXPECT_NEAR(j["rear_scans"].get<double>(), 4.0 / 0.1, 1.0);  // a scan every 0.1 s for 4 s
+    else EXPECT_EQ(j["rear_scans"], 0);
+  }
+}
+
 TEST(CliSim, BadReplayOptionsNameTheOption) {
   const std::string f = scenario();
   CliRun r = runCli("sim run " + f + " --replay-walk -1");
