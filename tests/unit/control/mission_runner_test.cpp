@@ -497,16 +497,24 @@ TEST(MissionRunner, NoHeapAllocationInTheTickAfterStartUp) {
                        [&](const ReplanRequest&) { ++requests; });
   runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 30.0, 1.5)));
   runner.requestDistribution(true);
+  LaserScan rear = rig.scan;  // a second laser's scans (observeAuxScan) are counted too
+  rear.vehicle_from_laser = Pose2{-0.35, 0.0, M_PI};
   for (int n = 0; n < 40; ++n) {  // start-up
     rig.clock.set(n * dt);
     rig.sense(n * dt);
+    rear.stamp = n * dt;
+    rear.ranges = rig.scan.ranges;  // the front's returns seen from the rear mount: clusters to track
+    runner.observeAuxScan(rear);
     rig.act(runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan), dt);
   }
   g_allocs = 0;
   for (int n = 40; n < 600; ++n) {
     rig.clock.set(n * dt);
     rig.sense(n * dt);  // outside the counted region below
+    rear.stamp = n * dt;
+    rear.ranges = rig.scan.ranges;
     g_count = true;
+    if (n % 2 == 0) runner.observeAuxScan(rear);
     const Command c = runner.tick(dt, rig.odo, rig.odo_pose, (n % 2) ? &rig.scan : nullptr);
     const TickTelemetry tel = runner.latestTelemetry();
     g_count = false;
