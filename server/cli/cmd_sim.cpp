@@ -1,10 +1,10 @@
 // bisnav sim — the headless scenario runner (issue 3).
-//   bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json] [replay options]
-//   bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json] [replay options]
-// Replay options override every replay entry of the scenario (docs/simulator.md): --replay-walk S sets
-// walk_in_s and walk_out_s to S, --spawn-clearance M sets spawn_clearance_m to M. --rear-laser adds a
-// second laser on the middle of the rear bumper facing back (271 beams over 270 deg, 20 m, every 0.1 s,
-// sigma 1 cm) unless the scenario has its own rear_laser.
+//   bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json] [scenario options]
+//   bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json] [scenario options]
+// Scenario options (docs/simulator.md): --replay-walk S sets walk_in_s and walk_out_s of every replay
+// entry to S, --spawn-clearance M their spawn_clearance_m to M; --rear-laser adds a second laser on the
+// middle of the rear bumper facing back (271 beams over 270 deg, 20 m, every 0.1 s, sigma 1 cm) unless
+// the scenario has its own rear_laser.
 // run prints the metrics object (scenario_runner.hpp); batch runs seeds S..S+N-1 (S = 1) and
 // summarises every numeric metric generically (mean, min, max, p50, and the seeds of min and max)
 // and every boolean metric as a rate (with the seeds where it was false). Nested objects are
