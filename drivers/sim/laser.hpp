@@ -33,6 +33,18 @@ struct LaserConfig {
   Pose2 vehicle_from_laser{1.55, 0.0, 0.0};
 };
 
+// A safety scanner on the middle of the rear bumper (x = rear_x in the R frame) facing back: 271 beams
+// over 270 deg, 20 m, a scan every 0.1 s (`bisnav sim --rear-laser`, tests).
+inline LaserConfig rearBumperLaser(double rear_x) {
+  LaserConfig l;
+  l.beams = 271;
+  l.fov = 1.5 * 3.141592653589793;
+  l.range_max = 20.0;
+  l.period = 0.1;
+  l.vehicle_from_laser = Pose2{rear_x, 0.0, 3.141592653589793};
+  return l;
+}
+
 class SimLaser {
  public:
   SimLaser(const LaserConfig& cfg, std::uint64_t seed);

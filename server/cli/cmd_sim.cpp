@@ -11,7 +11,6 @@
 // flattened to dotted keys ("collisions.pedestrian_at_fault"). wall-clock metrics are summarised
 // too but are the only non-deterministic ones.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -89,15 +88,8 @@ int usage(const std::string& why) {
 // --replay-walk / --spawn-clearance onto every replay entry of `sc` (range errors name the option),
 // --rear-laser.
 void applyScenarioOptions(const Args& args, ScenarioConfig* sc) {
-  if (args.flag("rear-laser") && !sc->sim.rear_laser) {
-    sim::LaserConfig l;
-    l.beams = 271;
-    l.fov = 1.5 * M_PI;
-    l.range_max = 20.0;
-    l.period = 0.1;
-    l.vehicle_from_laser = Pose2{FootprintBox::of(sc->vehicle.footprint).x_min, 0.0, M_PI};
-    sc->sim.rear_laser = l;
-  }
+  if (args.flag("rear-laser") && !sc->sim.rear_laser)
+    sc->sim.rear_laser = sim::rearBumperLaser(FootprintBox::of(sc->vehicle.footprint).x_min);
   auto number = [&](const char* name, double hi) {
     const double v = args.num(name, 0.0);
     if (!(v >= 0.0 && v <= hi)) throw UsageError(std::string("--") + name + " must be in [0, " + std::to_string(static_cast<int>(hi)) + "]");

@@ -17,14 +17,7 @@ std::string runLog(const std::string& file, std::uint64_t seed, double duration,
   auto sc = loadScenarioFile(file);
   EXPECT_TRUE(sc.ok()) << sc.error().toString();
   sc->duration = duration;
-  if (rear_laser) {
-    sim::LaserConfig l;
-    l.beams = 271;
-    l.fov = 1.5 * M_PI;
-    l.period = 0.1;
-    l.vehicle_from_laser = Pose2{-0.35, 0.0, M_PI};
-    sc->sim.rear_laser = l;
-  }
+  if (rear_laser) sc->sim.rear_laser = sim::rearBumperLaser(-0.35);
   std::ostringstream log;
   RunOptions opt;
   opt.seed = seed;

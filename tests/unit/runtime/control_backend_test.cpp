@@ -147,14 +147,7 @@ TEST(ControlBackend, TheSimBackendHandsOnTheScenariosSecondLaser) {
   ManualClock clock;
   for (const bool rear_laser : {false, true}) {
     ScenarioConfig s = *sc;
-    if (rear_laser) {
-      sim::LaserConfig l;
-      l.beams = 271;
-      l.fov = 1.5 * M_PI;
-      l.period = 0.1;
-      l.vehicle_from_laser = Pose2{-0.35, 0.0, M_PI};
-      s.sim.rear_laser = l;
-    }
+    if (rear_laser) s.sim.rear_laser = sim::rearBumperLaser(-0.35);
     auto b = makeControlBackend(cfg, s, model, *world, clock);
     ASSERT_TRUE(b.ok()) << b.error().toString();
     int front = 0, rear = 0;

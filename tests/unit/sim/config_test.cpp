@@ -70,51 +70,42 @@ TEST(SimConfig, ShippedScenariosLoad) {
   }
 }
 
-TEST(SimConfig, ScenarioErrorsAreNamedAndNothingStarts) {
+// A scenario file in the temp folder: the car park, the CyCab, a start in lane 1, then `rest` (YAML lines
+// under scenario:, each starting with two spaces).
+std::string scenarioFile(const std::string& name, const std::string& rest) {
   const std::string dir = std::filesystem::current_path().string();
-  const std::string f = writeTemp("bisnav_bad_scn.yaml",
-                                  "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
-                                      "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n  pedestrians:\n    replay:\n"
-                                      "      - {format: eth_ucy, file: /nonexistent/peds.txt, seconds_per_frame: 0.04}\n"
-                                      "  driver: {type: manual, route: [[0, 0], [1, 1]]}\n");
+  return writeTemp(name, "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
+                             "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n" + rest);
+}
+
+TEST(SimConfig, ScenarioErrorsAreNamedAndNothingStarts) {
+  const std::string route = "  driver: {type: manual, route: [[0, 0], [1, 1]]}\n";
+  const std::string f = scenarioFile("bisnav_bad_scn.yaml",
+                                     "  pedestrians:\n    replay:\n"
+                                     "      - {format: eth_ucy, file: /nonexistent/peds.txt, seconds_per_frame: 0.04}\n" + route);
   auto r = loadScenarioFile(f);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("bisnav_bad_scn.yaml:7"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("/nonexistent/peds.txt"), std::string::npos) << r.error().message;
 
-  const std::string h = writeTemp("bisnav_bad_walk.yaml",
-                                  "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
-                                      "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n  pedestrians:\n    replay:\n"
-                                      "      - {format: eth_ucy, file: /nonexistent/peds.txt, seconds_per_frame: 0.04, walk_in_s: -2}\n"
-                                      "  driver: {type: manual, route: [[0, 0], [1, 1]]}\n");
-  r = loadScenarioFile(h);
+  r = loadScenarioFile(scenarioFile("bisnav_bad_walk.yaml",
+                                    "  pedestrians:\n    replay:\n"
+                                    "      - {format: eth_ucy, file: /nonexistent/peds.txt, seconds_per_frame: 0.04, walk_in_s: -2}\n" +
+                                        route));
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("walk_in_s"), std::string::npos) << r.error().message;
 
-  const std::string m = writeTemp("bisnav_bad_rear.yaml",
-                                  "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
-                                      "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n"
-                                      "  rear_laser: {beams: 271, fov_deg: 270}\n"
-                                      "  driver: {type: manual, route: [[0, 0], [1, 1]]}\n");
-  r = loadScenarioFile(m);
+  r = loadScenarioFile(scenarioFile("bisnav_bad_rear.yaml", "  rear_laser: {beams: 271, fov_deg: 270}\n" + route));
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("mount"), std::string::npos) << r.error().message;
-  const std::string ok = writeTemp("bisnav_rear.yaml",
-                                   "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
-                                       "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n"
-                                       "  rear_laser: {beams: 271, fov_deg: 270, mount: {x: -0.35, y: 0, yaw_deg: 180}}\n"
-                                       "  driver: {type: manual, route: [[0, 0], [1, 1]]}\n");
-  r = loadScenarioFile(ok);
+  r = loadScenarioFile(scenarioFile(
+      "bisnav_rear.yaml", "  rear_laser: {beams: 271, fov_deg: 270, mount: {x: -0.35, y: 0, yaw_deg: 180}}\n" + route));
   ASSERT_TRUE(r.ok()) << r.error().toString();
   ASSERT_TRUE(r->sim.rear_laser.has_value());
   EXPECT_NEAR(r->sim.rear_laser->vehicle_from_laser.theta, M_PI, 1e-12);
   EXPECT_EQ(r->sim.rear_laser->beams, 271);
 
-  const std::string g = writeTemp("bisnav_bad_drv.yaml",
-                                  "scenario:\n  world: " + dir + "/config/worlds/carpark.yaml\n  vehicle: " + dir +
-                                      "/config/vehicle/cycab.yaml\n  start: {x: 5, y: 9.5}\n"
-                                      "  driver: {type: teleport}\n");
-  auto run = runScenarioFile(g, RunOptions{});
+  auto run = runScenarioFile(scenarioFile("bisnav_bad_drv.yaml", "  driver: {type: teleport}\n"), RunOptions{});
   ASSERT_FALSE(run.ok());
   EXPECT_NE(run.error().message.find("teleport"), std::string::npos) << run.error().message;
 }
