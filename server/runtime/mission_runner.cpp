@@ -174,6 +174,14 @@ Command MissionRunner::stopCommand(StopReason r, double dt) {
   return lc.command;
 }
 
+void MissionRunner::trackAndRemember(const LaserScan& scan, const LaserScan& returns, MovingObstacleTracker& tracker,
+                                     const Pose2& pose, double now) {
+  tracker.update(returns, pose);
+  blind_.observe(tracker, now);
+  blind_.forgetSeenFree(scan, pose, scan.vehicle_from_laser, now);
+  seen_free_.observe(scan, pose, scan.vehicle_from_laser);
+}
+
 void MissionRunner::observeAuxScan(const LaserScan& scan) {
   aux_scan_ = scan;
   aux_pending_ = true;
@@ -225,7 +233,6 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     if (static_map_) {
       relief_stats_ = computeRelievedSectorDistances(*scan, opt_.sectors, pose, *static_map_, opt_.static_relief, sectors_relieved_);
       removeMappedReturns(*scan, pose, *static_map_, opt_.static_relief, unmapped_scan_);
-      tracker_.update(unmapped_scan_, pose);
       unmapped_near_m_ = 1e9;  // the nearest return the static map does not explain
       for (std::size_t i = 0; i < unmapped_scan_.size(); ++i)
         if (unmapped_scan_.valid(i)) unmapped_near_m_ = std::min(unmapped_near_m_, static_cast<double>(unmapped_scan_.ranges[i]));
@@ -237,12 +244,9 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
         unmapped_near_m_ = 0.0;
       }
     } else {
-      tracker_.update(*scan, pose);
       sectors_relieved_ = sectors_raw_;
     }
-    blind_.observe(tracker_, now);
-    blind_.forgetSeenFree(*scan, pose, scan->vehicle_from_laser, now);
-    seen_free_.observe(*scan, pose, scan->vehicle_from_laser);
+    trackAndRemember(*scan, static_map_ ? unmapped_scan_ : *scan, tracker_, pose, now);
     vehicle_from_laser_ = scan->vehicle_from_laser;
     // The returns near the car (every return: people, parked cars) for the creep's swept check, kept in
     // the map frame so that later ticks see them where they were.
@@ -253,15 +257,8 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   // A second laser (observeAuxScan): tracking and the memories only, not the sectors.
   if (aux_pending_) {
     aux_pending_ = false;
-    const LaserScan* tracked = &aux_scan_;
-    if (static_map_) {
-      removeMappedReturns(aux_scan_, pose, *static_map_, opt_.static_relief, unmapped_aux_);
-      tracked = &unmapped_aux_;
-    }
-    aux_tracker_.update(*tracked, pose);
-    blind_.observe(aux_tracker_, now);
-    blind_.forgetSeenFree(aux_scan_, pose, aux_scan_.vehicle_from_laser, now);
-    seen_free_.observe(aux_scan_, pose, aux_scan_.vehicle_from_laser);
+    if (static_map_) removeMappedReturns(aux_scan_, pose, *static_map_, opt_.static_relief, unmapped_aux_);
+    trackAndRemember(aux_scan_, static_map_ ? unmapped_aux_ : aux_scan_, aux_tracker_, pose, now);
   }
   // The avoidance input is chosen after the selector (step 6): relieved sectors only while the car is on
   // its plan (flat mode), the raw ones once it has left it (TTB / frozen: dodging, or off the path the

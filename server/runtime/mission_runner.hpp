@@ -240,6 +240,11 @@ class MissionRunner {
   BayesianAvoidance avoidance_;
   MovingObstacleTracker tracker_;
   MovingObstacleTracker aux_tracker_;  // the second laser's (observeAuxScan); ids apart from tracker_'s
+  // What every laser's scan does to the pedestrian memories: `tracker` tracks `returns` (the scan, or its
+  // returns the static map does not explain), the blind-zone guard takes its tracks, and the scan's beams
+  // clear remembered sightings they look through and mark space seen free.
+  void trackAndRemember(const LaserScan& scan, const LaserScan& returns, MovingObstacleTracker& tracker, const Pose2& pose,
+                        double now);
   BlindZoneGuard blind_;
   PedestrianGovernor governor_;
   SeenFreeMemory seen_free_;

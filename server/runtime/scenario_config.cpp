@@ -9,7 +9,18 @@
 namespace bisnav {
 namespace {
 
-void parseLaserKeys(const YamlView& l, sim::LaserConfig* c) {
+// `laser` (the vehicle's own mount), or with_mount a second laser: the same keys plus its mount
+// {x, y, yaw_deg} in the vehicle's R frame (required).
+void parseLaser(const YamlView& l, sim::LaserConfig* c, bool with_mount = false) {
+  l.rejectUnknown({"beams", "fov_deg", "range_min", "range_max", "period", "range_sigma", "intensity_sigma",
+                   "motion_distortion", "sweep_time", "mount"});
+  if (!with_mount && l.has("mount"))
+    l.fail("mount", "only rear_laser takes a mount (the front laser's is the vehicle file's)");
+  if (with_mount) {
+    const YamlView m = l.child("mount");
+    m.rejectUnknown({"x", "y", "yaw_deg"});
+    c->vehicle_from_laser = Pose2{m.number("x", -20.0, 20.0), m.number("y", -20.0, 20.0), rad(m.number("yaw_deg", -360.0, 360.0))};
+  }
   c->beams = l.integer("beams", 361, 2, 10000);
   c->fov = rad(l.number("fov_deg", 180.0, 1.0, 360.0));
   c->range_min = l.number("range_min", 0.05, 0.0, 10.0);
@@ -20,24 +31,6 @@ void parseLaserKeys(const YamlView& l, sim::LaserConfig* c) {
   c->intensity_sigma = l.number("intensity_sigma", 0.02, 0.0, 1.0);
   c->motion_distortion = l.boolean("motion_distortion", false);
   c->sweep_time = l.number("sweep_time", 0.0, 0.0, c->period);
-}
-
-void parseLaser(const YamlView& l, sim::LaserConfig* c) {
-  l.rejectUnknown({"beams", "fov_deg", "range_min", "range_max", "period", "range_sigma", "intensity_sigma",
-                   "motion_distortion", "sweep_time"});
-  parseLaserKeys(l, c);
-}
-
-// A second laser: the keys of `laser` plus its mount {x, y, yaw_deg} in the vehicle's R frame (required).
-sim::LaserConfig parseRearLaser(const YamlView& l) {
-  l.rejectUnknown({"beams", "fov_deg", "range_min", "range_max", "period", "range_sigma", "intensity_sigma",
-                   "motion_distortion", "sweep_time", "mount"});
-  const YamlView m = l.child("mount");
-  m.rejectUnknown({"x", "y", "yaw_deg"});
-  sim::LaserConfig c;
-  c.vehicle_from_laser = Pose2{m.number("x", -20.0, 20.0), m.number("y", -20.0, 20.0), rad(m.number("yaw_deg", -360.0, 360.0))};
-  parseLaserKeys(l, &c);
-  return c;
 }
 
 void parseOdometry(const YamlView& o, sim::OdometryNoiseConfig* c) {
@@ -92,7 +85,7 @@ ScenarioConfig parse(const YamlView& doc, const std::string& path) {
   c.sim.initial.theta = rad(st.number("theta_deg", 0.0, -360.0, 360.0));
   c.sim.initial.phi = rad(st.number("phi_deg", 0.0, -60.0, 60.0));
   if (auto l = s.optional("laser")) parseLaser(*l, &c.sim.laser);
-  if (auto l = s.optional("rear_laser")) c.sim.rear_laser = parseRearLaser(*l);
+  if (auto l = s.optional("rear_laser")) parseLaser(*l, &c.sim.rear_laser.emplace(), true);
   if (auto o = s.optional("odometry")) parseOdometry(*o, &c.sim.odometry);
   if (auto a = s.optional("actuators")) parseActuators(*a, &c.sim.actuators);
 
