@@ -11,6 +11,7 @@ std::string_view replanReasonName(ReplanReason r) {
     case ReplanReason::kBlocked: return "blocked";
     case ReplanReason::kDeviation: return "deviation";
     case ReplanReason::kEndNotReached: return "end_not_reached";
+    case ReplanReason::kCrowdAhead: return "crowd_ahead";
   }
   return "?";
 }

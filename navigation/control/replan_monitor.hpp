@@ -14,7 +14,9 @@
 
 namespace bisnav {
 
-enum class ReplanReason : std::uint8_t { kNone, kFrozenTooLong, kBlocked, kDeviation, kEndNotReached };
+// kCrowdAhead is not the monitor's: the mission runner's crowd check (server/runtime/crowd_detour.hpp)
+// asks for a detour round a crowd that fills the path ahead.
+enum class ReplanReason : std::uint8_t { kNone, kFrozenTooLong, kBlocked, kDeviation, kEndNotReached, kCrowdAhead };
 std::string_view replanReasonName(ReplanReason r);
 
 struct ReplanOptions {

@@ -88,7 +88,7 @@ struct PathSummary {
 // The newest replan of the executing mission (MissionRunner's ReplanMonitor -> planner worker).
 struct ReplanInfo {
   std::uint64_t sequence = 0;  // 1, 2, ... per mission
-  std::string reason;          // frozen_too_long | blocked | deviation | end_not_reached
+  std::string reason;          // frozen_too_long | blocked | deviation | end_not_reached | crowd_ahead
   std::string status;          // planning | switched | failed | dropped
   double t = 0.0;              // s (uptime) of the request
   double planning_time = 0.0;  // s

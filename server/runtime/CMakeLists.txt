@@ -11,7 +11,7 @@ target_link_libraries(bisnav_scenario PUBLIC bisnav_simconfig bisnav_sim nlohman
 add_library(bisnav_grid_io STATIC grid_io.cpp)
 target_link_libraries(bisnav_grid_io PUBLIC bisnav_config PRIVATE opencv_core opencv_imgproc opencv_imgcodecs bisnav_warnings)
 # Execution pipeline (issue 6): localisation -> perception -> selector -> law -> avoidance -> limiter.
-add_library(bisnav_mission_runner STATIC mission_runner.cpp)
+add_library(bisnav_mission_runner STATIC mission_runner.cpp crowd_detour.cpp)
 target_link_libraries(bisnav_mission_runner PUBLIC bisnav_control bisnav_avoidance bisnav_perception bisnav_kinematics PRIVATE bisnav_warnings)
 # Map building (issue 4): map files + map directory, landmark log v1 + replay, odometry history, mapping driver.
 add_library(bisnav_maps STATIC map_store.cpp landmark_log.cpp odometry_history.cpp)

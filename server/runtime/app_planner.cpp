@@ -191,7 +191,7 @@ void AppImpl::runReplan(const ReplanRequest& request) {
     req.goal = r.goal;
     req.seed = last_seed_ + 7919u * r.sequence;
     req.cancel = &plan_cancel_;
-    const ReplanPolicy policy = replanPolicyFor(runner.get(), cfg_.replan_people_margin_m, cfg_.replan_max_reverse_m,
+    const ReplanPolicy policy = replanPolicyFor(runner.get(), r, cfg_.replan_people_margin_m, cfg_.replan_max_reverse_m,
                                                 cfg_.replan_forward_search_iterations);
     const TickTelemetry now_tel = runner->latestTelemetry();
     const ReplanOutcome out = planReplan(model_, *grid_, **field, recent_scans_.snapshot(), req, plannerOptions(), policy,

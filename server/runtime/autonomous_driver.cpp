@@ -38,6 +38,7 @@ struct AutoConfig {
   SlamFilterType filter = SlamFilterType::kGpf;
   bool prediction = true, avoidance = true, static_relief = true;
   bool crowd_creep = false;  // navigation/avoidance/crowd_creep.hpp (off by default: docs/execution.md session 6)
+  CrowdDetourOptions crowd_detour;  // crowd_detour.hpp (scenario key crowd_detour: true | false | {options})
   StaticReliefOptions relief;  // static_relief_options (navigation/avoidance/static_relief.hpp)
   double budget_s = 5.0, safety_margin = 0.15, replan_latency_s = 0.5;
   int attempts = 3;
@@ -55,6 +56,30 @@ std::string readAll(const std::string& path) {
   std::ostringstream ss;
   ss << f.rdbuf();
   return ss.str();
+}
+
+// crowd_detour: true | false | {enabled, min_pedestrians, corridor_half_width_m, skip_m, look_ahead_m,
+// max_age_s, persist_s, cooldown_s, disc_radius_m, max_extra_m} (crowd_detour.hpp).
+CrowdDetourOptions crowdDetourFrom(const YamlView& driver, CrowdDetourOptions o) {
+  if (driver.node()["crowd_detour"].IsScalar()) {
+    o.enabled = driver.boolean("crowd_detour", o.enabled);
+    return o;
+  }
+  const YamlView c = driver.child("crowd_detour");
+  c.rejectUnknown({"enabled", "min_pedestrians", "corridor_half_width_m", "skip_m", "look_ahead_m", "max_age_s",
+                   "persist_s", "cooldown_s", "disc_radius_m", "max_extra_m"});
+  o.enabled = c.boolean("enabled", o.enabled);
+  o.min_pedestrians = c.integer("min_pedestrians", o.min_pedestrians, 1, CrowdSnapshot::kCapacity);
+  o.corridor_half_width_m = c.number("corridor_half_width_m", o.corridor_half_width_m, 0.1, 20.0);
+  o.skip_m = c.number("skip_m", o.skip_m, 0.0, 100.0);
+  o.look_ahead_m = c.number("look_ahead_m", o.look_ahead_m, 1.0, 200.0);
+  if (o.look_ahead_m <= o.skip_m) c.fail("look_ahead_m", "must be greater than skip_m");
+  o.max_age_s = c.number("max_age_s", o.max_age_s, 0.0, 60.0);
+  o.persist_s = c.number("persist_s", o.persist_s, 0.0, 60.0);
+  o.cooldown_s = c.number("cooldown_s", o.cooldown_s, 0.0, 600.0);
+  o.disc_radius_m = c.number("disc_radius_m", o.disc_radius_m, 0.1, 10.0);
+  o.max_extra_m = c.number("max_extra_m", o.max_extra_m, 0.0, 10000.0);
+  return o;
 }
 
 std::uint64_t fnv1a(const std::string& s, std::uint64_t h = 1469598103934665603ull) {
@@ -206,6 +231,7 @@ class AutonomousDriver final : public ScenarioDriver {
       line["creep"] = t.creep;
       if (t.creep_free_m >= 0.0) line["creep_free"] = r4(t.creep_free_m);
       line["out_of_view"] = t.out_of_view_near;
+      line["crowd"] = t.crowd_ahead;
       line["tick_us"] = std::round(t.tick_us);
       if (t.trajectory_id != 0 && t.trajectory_id != logged_trajectory_) {
         // The whole plan once per trajectory (t, y, dy, ddy, dddy, v, phi, kappa, dir), for analysis.
@@ -229,6 +255,7 @@ class AutonomousDriver final : public ScenarioDriver {
     m["prediction"] = cfg_.prediction;
     m["static_relief"] = cfg_.static_relief;
     m["crowd_creep"] = cfg_.crowd_creep;
+    m["crowd_detour"] = cfg_.crowd_detour.enabled;
     m["plan"] = plan_info_;
     m["replans_failed"] = replans_failed_;
     m["replan_log"] = replan_log_;
@@ -351,6 +378,7 @@ class AutonomousDriver final : public ScenarioDriver {
     opt.speed_servo.tau_s = cfg_.speed_lag_s;  // the limiter's servo guard (command_limiter.hpp)
     opt.static_relief = cfg_.relief;
     opt.creep.enabled = cfg_.crowd_creep;
+    opt.crowd_detour = cfg_.crowd_detour;
     const Pose2 map_from_odom = start * in.odometry_pose.odom_from_vehicle.inverse();
     std::unique_ptr<Localiser> loc;
     if (cfg_.slam) {
@@ -380,7 +408,7 @@ class AutonomousDriver final : public ScenarioDriver {
     pr.goal = req.goal;
     pr.seed = seed_ + 7919u * req.sequence;
     const ReplanPolicy policy =
-        replanPolicyFor(runner_.get(), cfg_.people_margin_m, cfg_.max_reverse_m, cfg_.forward_search_iterations);
+        replanPolicyFor(runner_.get(), req, cfg_.people_margin_m, cfg_.max_reverse_m, cfg_.forward_search_iterations);
     const int remembered = runner_ ? runner_->latestTelemetry().remembered_tracks : 0;
     const ReplanOutcome out = planReplan(model_, map_.obstacles, *field_, recent_scans_.snapshot(), pr, plannerOptions(),
                                          policy, remembered);
@@ -393,6 +421,7 @@ class AutonomousDriver final : public ScenarioDriver {
     nlohmann::json info = {{"t", req.t}, {"reason", std::string(replanReasonName(req.reason))},
                            {"reverse_m", out.reverse_m}, {"forward_only", out.forward_only},
                            {"forward_first", policy.forward_first}, {"stored_only", out.stored_only},
+                           {"crowd", policy.crowd.size()}, {"crowd_detour", out.crowd_detour},
                            {"people_margin_m", out.people_margin_m}, {"attempts", std::move(attempts)},
                            {"status", std::string(planStatusName(r.status))}, {"length_m", r.length_m},
                            {"message", r.message}, {"from", {req.from.x, req.from.y, req.from.theta}}};
@@ -468,8 +497,8 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
   auto parsed = toResult([&]() -> bool {
     const YamlView& b = ctx.config;
     b.rejectUnknown({"type", "map", "map_from", "mapping", "goal", "goal_tolerance", "speed", "localiser", "filter",
-                     "prediction", "avoidance", "static_relief", "static_relief_options", "crowd_creep", "planner", "selector",
-                     "actuator_lag"});
+                     "prediction", "avoidance", "static_relief", "static_relief_options", "crowd_creep", "crowd_detour", "planner",
+                     "selector", "actuator_lag"});
     const int sources = (b.has("map") ? 1 : 0) + (b.has("map_from") ? 1 : 0) + (b.has("mapping") ? 1 : 0);
     if (sources != 1) b.fail("map", "give exactly one map source: map (saved file), map_from (mapping scenario) or mapping (phase)");
     if (b.has("map")) cfg.map_file = resolvePath(ctx.scenario_dir, b.string("map"));
@@ -490,6 +519,7 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
     cfg.avoidance = b.boolean("avoidance", true);
     cfg.static_relief = b.boolean("static_relief", true);
     cfg.crowd_creep = b.boolean("crowd_creep", false);
+    if (b.has("crowd_detour")) cfg.crowd_detour = crowdDetourFrom(b, cfg.crowd_detour);
     if (auto r = b.optional("static_relief_options")) {
       r->rejectUnknown({"relief_m", "guard_m", "ramp_m", "match_radius_m"});
       cfg.relief.relief_m = r->number("relief_m", cfg.relief.relief_m, 0.0, 50.0);

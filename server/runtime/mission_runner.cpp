@@ -91,6 +91,7 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
       seen_free_(options.seen_free),
       creep_(options.creep, blind_.rearX(), box_.x_max, blind_.halfWidth()),
       monitor_(options.replan),
+      crowd_(options.crowd_detour),
       limiter_(options.limits, options.speed_servo),
       grid_(avoidance_.makeDisplayGrid()) {
   if (grid_.values.size() > static_cast<std::size_t>(TickTelemetry::kMaxGrid)) {
@@ -468,8 +469,12 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   // 9. Replanning triggers.
   const bool at_end = sel.tau >= trajectory_->duration() - 1e-9;
   const bool people_near = static_map_ && creep_.peopleNear(blind_, pose, now) > 0;
-  const ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end, people_near}, dt);
+  ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end, people_near}, dt);
   tel_.blocked_for_s = monitor_.blockedFor();
+  // The crowd check (crowd_detour.hpp): pedestrians only where the static map tells them from parked cars.
+  tel_.crowd_ahead = static_map_ ? crowd_.count(*trajectory_, sel.tau, blind_, now) : 0;
+  if (!replan_pending_ && planner_ && crowd_.update(tel_.crowd_ahead, dt) && rr == ReplanReason::kNone)
+    rr = ReplanReason::kCrowdAhead;
   if (rr != ReplanReason::kNone && !replan_pending_ && planner_) {
     ReplanRequest req;
     req.sequence = ++replans_;
@@ -478,6 +483,10 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     req.goal = opt_.goal;
     req.reason = rr;
     req.t = now;
+    if (rr == ReplanReason::kCrowdAhead) {
+      fillCrowd(blind_, now, opt_.crowd_detour.max_age_s, req.crowd);
+      req.remaining_m = remainingLength(*trajectory_, sel.tau);
+    }
     replan_pending_ = true;
     tel_.replan = rr;
     planner_(req);

@@ -46,6 +46,7 @@
 #include "navigation/control/control_law_selector.hpp"
 #include "navigation/control/flat_control_law.hpp"
 #include "navigation/control/replan_monitor.hpp"
+#include "server/runtime/crowd_detour.hpp"
 #include "navigation/control/trajectory_tracking_behaviour.hpp"
 #include "navigation/core/clock.hpp"
 #include "navigation/core/command.hpp"
@@ -110,6 +111,7 @@ struct MissionRunnerOptions {
   }();
   TtbOptions ttb;
   ReplanOptions replan;
+  CrowdDetourOptions crowd_detour;     // replan round a crowd that fills the path ahead (crowd_detour.hpp); needs the static map
   CommandLimitTable limits;
   // The drive's speed servo as the limiter predicts it (command_limiter.hpp "servo guard"); tau_s is the
   // identified speed-servo time constant (the same actuator_lag.speed_s as flat_law.speed_lead_s); 0 = off.
@@ -122,6 +124,10 @@ struct ReplanRequest {
   Pose2 goal;
   ReplanReason reason = ReplanReason::kNone;
   double t = 0.0;          // s, clock time of the request
+  // kCrowdAhead only: the remembered pedestrians to keep clear of, and the arc length left on the
+  // current plan (a detour longer by more than CrowdDetourOptions::max_extra_m is refused).
+  CrowdSnapshot crowd;
+  double remaining_m = 0.0;
 };
 using PlannerCallback = std::function<void(const ReplanRequest&)>;
 
@@ -160,6 +166,7 @@ struct TickTelemetry {
   bool creep = false;                     // the crowd creep set the speed this tick (crowd_creep.hpp)
   double creep_free_m = -1.0;             // m, swept free length ahead checked for the creep (-1 = not checked)
   int out_of_view_near = 0;               // remembered pedestrians near the car out of the laser's view (reverse gate)
+  int crowd_ahead = 0;                    // remembered pedestrians in the corridor of the path ahead (crowd_detour.hpp)
   bool has_distribution = false;
   int dist_v = 0, dist_phi = 0;
   std::array<float, kMaxGrid> distribution{};
@@ -250,6 +257,7 @@ class MissionRunner {
   SeenFreeMemory seen_free_;
   CrowdCreep creep_;
   ReplanMonitor monitor_;
+  CrowdAheadMonitor crowd_;
   CommandLimiter limiter_;
   DistributionGrid grid_;
 

@@ -28,6 +28,50 @@ void RecentScans::clear() {
   n_ = 0;
 }
 
+namespace {
+
+// The footprint boxes (grown by `grow`) at the keep-clear poses: true for a point inside any of them.
+class KeepClear {
+ public:
+  KeepClear(const FootprintBox& footprint, const std::vector<Pose2>& poses, double grow) : box_(footprint), grow_(grow) {
+    vehicle_from_map_.reserve(poses.size());
+    for (const Pose2& p : poses) vehicle_from_map_.push_back(p.inverse());
+  }
+  bool operator()(const Vec2& centre) const {
+    for (const Pose2& v : vehicle_from_map_) {
+      const Vec2 q = v * centre;
+      if (q.x() >= box_.x_min - grow_ && q.x() <= box_.x_max + grow_ && std::fabs(q.y()) <= box_.half_width + grow_)
+        return true;
+    }
+    return false;
+  }
+
+ private:
+  FootprintBox box_;
+  double grow_;
+  std::vector<Pose2> vehicle_from_map_;
+};
+
+}  // namespace
+
+void markDiscs(OccupancyGrid& grid, const std::vector<Vec2>& centres, double radius, const FootprintBox& footprint,
+               const std::vector<Pose2>& keep_clear, double clear_grow_m) {
+  const GridGeometry& g = grid.geometry;
+  const KeepClear keptClear(footprint, keep_clear, clear_grow_m);
+  const int m = static_cast<int>(std::ceil(radius / g.resolution)) + 1;
+  for (const Vec2& p : centres) {
+    const int c0 = g.col(p.x()), r0 = g.row(p.y());
+    for (int r = r0 - m; r <= r0 + m; ++r) {
+      for (int c = c0 - m; c <= c0 + m; ++c) {
+        if (!g.contains(c, r)) continue;
+        const Vec2 centre = g.cellCentre(c, r);
+        if ((centre - p).norm() > radius || keptClear(centre)) continue;
+        grid.cells[g.index(c, r)] = OccupancyGrid::kOccupied;
+      }
+    }
+  }
+}
+
 OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans,
                                   const FootprintBox& footprint, const std::vector<Pose2>& keep_clear,
                                   const RecentObstacleOptions& o, const DistanceField* stored_field) {
@@ -52,18 +96,7 @@ OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector
     }
   }
   // The keep-clear boxes: a cell centre inside any of them is never marked (seen or grown).
-  std::vector<Pose2> vehicle_from_map;
-  vehicle_from_map.reserve(keep_clear.size());
-  for (const Pose2& p : keep_clear) vehicle_from_map.push_back(p.inverse());
-  const double grow = o.clear_grow_m;
-  const auto keptClear = [&](const Vec2& centre) {
-    for (const Pose2& v : vehicle_from_map) {
-      const Vec2 q = v * centre;
-      if (q.x() >= footprint.x_min - grow && q.x() <= footprint.x_max + grow && std::fabs(q.y()) <= footprint.half_width + grow)
-        return true;
-    }
-    return false;
-  };
+  const KeepClear keptClear(footprint, keep_clear, o.clear_grow_m);
   std::vector<std::pair<int, int>> live;
   for (int r = 0; r < g.height; ++r) {
     for (int c = 0; c < g.width; ++c) {

@@ -9,6 +9,10 @@
 
 namespace bisnav {
 
+namespace {
+constexpr long kCrowdSearchIterations = 200000;  // a crowd detour's search budget (0.03-1.1 s, see replan_planner.hpp)
+}  // namespace
+
 double reverseLength(const Trajectory& t) {
   double len = 0.0;
   for (std::size_t i = 1; i < t.samples.size(); ++i)
@@ -39,6 +43,42 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   };
   std::shared_ptr<const DistanceField> field;
   const double full = std::max(0.0, policy.people_margin_m);
+  if (!policy.crowd.empty()) {
+    RecentObstacleOptions ro = policy.obstacles;
+    ro.live_margin_m = full;
+    OccupancyGrid grid = withRecentObstacles(stored, scans, box, keep_clear, ro, &stored_field);
+    markDiscs(grid, policy.crowd, policy.crowd_radius_m, box, keep_clear, ro.clear_grow_m);
+    field = std::make_shared<const DistanceField>(buildDistanceField(grid));
+    PlannerOptions wide = options;  // a way round a crowd is often a loop round a row (see forward_search_iterations)
+    wide.search_iterations = std::max(options.search_iterations, kCrowdSearchIterations);
+    PlannerOptions fo = wide;
+    fo.allow_reverse = false;
+    out.result = attemptFromHere(field, fo, full);
+    out.people_margin_m = full;
+    out.forward_only = out.result.status == PlanStatus::kExact;
+    if (out.result.status != PlanStatus::kExact && out.result.status != PlanStatus::kCancelled && options.allow_reverse &&
+        !policy.forward_first) {
+      PlanResult r = attemptFromHere(field, wide, full);
+      if (r.status == PlanStatus::kExact) {
+        out.reverse_m = reverseLength(r.trajectory);
+        if (out.reverse_m <= policy.max_reverse_m) {
+          out.result = std::move(r);
+        } else {
+          out.result.message = "rejected: the detour round the crowd reverses " + std::to_string(out.reverse_m) +
+                               " m (front laser only)";
+        }
+      }
+    }
+    out.crowd_detour = out.result.status == PlanStatus::kExact;
+    if (out.crowd_detour && policy.max_length_m > 0.0 && out.result.length_m > policy.max_length_m) {
+      out.crowd_detour = false;
+      out.result.status = PlanStatus::kNoPath;
+      out.result.trajectory = {};
+      out.result.message = "rejected: the detour round the crowd is " + std::to_string(out.result.length_m) +
+                           " m, longer than the bound " + std::to_string(policy.max_length_m) + " m";
+    }
+    return out;
+  }
   std::vector<double> margins{full};
   if (full > 0.0) margins.insert(margins.end(), {0.5 * full, 0.0});
   // The obstacle grid of each people margin, built once (forward_first searches the margins twice).
@@ -107,9 +147,15 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   return out;
 }
 
-ReplanPolicy replanPolicyFor(const MissionRunner* runner, double people_margin_m, double max_reverse_m,
-                             long forward_search_iterations) {
+ReplanPolicy replanPolicyFor(const MissionRunner* runner, const ReplanRequest& request, double people_margin_m,
+                             double max_reverse_m, long forward_search_iterations) {
   ReplanPolicy policy;
+  if (request.reason == ReplanReason::kCrowdAhead && request.crowd.n > 0) {
+    const CrowdDetourOptions crowd = runner ? runner->options().crowd_detour : CrowdDetourOptions{};
+    policy.crowd.assign(request.crowd.positions.begin(), request.crowd.positions.begin() + request.crowd.n);
+    policy.crowd_radius_m = crowd.disc_radius_m;
+    policy.max_length_m = request.remaining_m + crowd.max_extra_m;
+  }
   policy.people_margin_m = people_margin_m;
   policy.max_reverse_m = max_reverse_m;
   policy.forward_search_iterations = forward_search_iterations;

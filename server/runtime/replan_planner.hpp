@@ -49,6 +49,13 @@ struct ReplanPolicy {
   // 20000: aggressive 2 -> 6 at fault, citr_front 50 -> 30 % reached; docs/execution.md "Session 7: dense").
   // Scenario key planner.forward_search_iterations, bisnavd planner.replan.forward_search_iterations.
   long forward_search_iterations = 0;
+  // Crowd detour (crowd_detour.hpp, a kCrowdAhead request): a disc of crowd_radius_m round each of these
+  // pedestrians joins the obstacles, the plan is searched forward only (the car is driving on), with the
+  // people margin once and no fallback, and refused when longer than max_length_m (0 = no bound): the car
+  // then keeps its plan.
+  std::vector<Vec2> crowd;
+  double crowd_radius_m = 1.2;
+  double max_length_m = 0.0;
 };
 
 struct ReplanAttempt {
@@ -67,6 +74,7 @@ struct ReplanOutcome {
   bool forward_only = false;       // result is the forward-only re-plan
   bool rejected_reverse = false;   // an exact plan existed but reversed too far among remembered people
   bool stored_only = false;        // result is the forward_first plan on the stored map alone
+  bool crowd_detour = false;       // planned round policy.crowd (a kCrowdAhead request)
   std::vector<ReplanAttempt> attempts;  // in order
 };
 
@@ -74,12 +82,14 @@ struct ReplanOutcome {
 double reverseLength(const Trajectory& trajectory);
 
 class MissionRunner;
-// The policy for a replan `runner` asks now (bisnavd and the scenario driver both build it here): the
-// configured people margin, reverse bound and forward search budget; forward_first while the runner's
+struct ReplanRequest;
+// The policy for the replan `request` of `runner` (bisnavd and the scenario driver both build it here):
+// the configured people margin, reverse bound and forward search budget; forward_first while the runner's
 // reverse gate holds reverse (a static map set, so its tracks are pedestrians, and someone remembered
-// near the car out of the laser's view). runner may be null (no gate: forward_first false).
-ReplanPolicy replanPolicyFor(const MissionRunner* runner, double people_margin_m, double max_reverse_m,
-                             long forward_search_iterations);
+// near the car out of the laser's view); for a kCrowdAhead request the crowd, the runner's disc radius
+// and the length bound (remaining_m + max_extra_m). runner may be null (no gate: forward_first false).
+ReplanPolicy replanPolicyFor(const MissionRunner* runner, const ReplanRequest& request, double people_margin_m,
+                             double max_reverse_m, long forward_search_iterations);
 
 // `stored`: the map's obstacle grid; `stored_field`: its distance field; `scans`: the recent scans
 // with the map pose of R at each; `request`: start (the state when the replan was asked) and goal;

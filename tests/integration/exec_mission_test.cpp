@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -52,6 +54,46 @@ TEST(ExecMission, ReplayedCrowdZara01NoAtFaultCollision) {
   EXPECT_EQ(m["collisions"]["pedestrian_at_fault"].get<int>(), 0) << m.dump(1);
   EXPECT_EQ(m["collisions"]["static"].get<int>(), 0);
   EXPECT_TRUE(m["reached"].get<bool>()) << m.dump(1);
+}
+
+// students001 fills lane 1 ahead: the crowd check fires before the car reaches the crowd, the detour
+// goes round it (session 11, crowd_detour.hpp) and the car arrives without touching anybody.
+TEST(ExecMission, ACrowdFillingTheLaneAheadIsGoneRound) {
+  if (!std::filesystem::exists("../shared/data/eth_ucy_trajectron/students001.txt"))
+    GTEST_SKIP() << "../shared/data/eth_ucy_trajectron is absent (public ETH/UCY data)";
+  const nlohmann::json m = run("config/scenarios/exec_crowd_students001.yaml");
+  ASSERT_TRUE(m.contains("replan_log")) << m.dump(1);
+  ASSERT_FALSE(m["replan_log"].empty()) << m.dump(1);
+  const nlohmann::json& first = m["replan_log"][0];
+  EXPECT_EQ(first["reason"], "crowd_ahead") << first.dump(1);
+  EXPECT_TRUE(first["crowd_detour"].get<bool>()) << first.dump(1);
+  EXPECT_GE(first["crowd"].get<int>(), 8);
+  EXPECT_LT(first["from"][0].get<double>(), 25.0);  // asked well before the crowd (x 28..43)
+  EXPECT_TRUE(m["reached"].get<bool>()) << m.dump(1);
+  EXPECT_EQ(m["collisions"]["pedestrian_at_fault"].get<int>(), 0);
+  EXPECT_EQ(m["collisions"]["static"].get<int>(), 0);
+}
+
+// A crowd_detour value out of range is named, and nothing runs.
+TEST(ExecMission, ACrowdDetourKeyOutOfRangeIsNamed) {
+  const std::string file = "config/scenarios/tmp_crowd_detour_key_test.yaml";
+  {
+    std::ifstream in("config/scenarios/exec_short_mission.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string y = text.str();
+    const std::size_t at = y.find("    type: autonomous");
+    ASSERT_NE(at, std::string::npos);
+    y.insert(at, "    crowd_detour: {min_pedestrians: 0}\n");
+    std::ofstream(file) << y;
+  }
+  registerMappingDriver();
+  registerAutonomousDriver();
+  RunOptions opt;
+  const auto m = runScenarioFile(file, opt);
+  std::filesystem::remove(file);
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.error().toString().find("crowd_detour.min_pedestrians"), std::string::npos) << m.error().toString();
 }
 
 // The van + pallet in lane 1 are not in the map: the car is blocked, replans and gets through.

@@ -9,6 +9,7 @@
 
 #include "navigation/kinematics/vehicle_params.hpp"
 #include "navigation/mapping/distance_field.hpp"
+#include "server/runtime/mission_runner.hpp"
 #include "tests/unit/test_vehicle.hpp"
 
 namespace bisnav {
@@ -223,7 +224,7 @@ TEST(ReplanPlanner, ForwardFirstSearchesTheStoredMapWithItsOwnExpansionBudget) {
 }
 
 TEST(ReplanPlanner, PolicyForARunnerTakesTheConfigurationAndNoGateWithoutARunner) {
-  const ReplanPolicy p = replanPolicyFor(nullptr, 0.7, 4.0, 12345);
+  const ReplanPolicy p = replanPolicyFor(nullptr, ReplanRequest{}, 0.7, 4.0, 12345);
   EXPECT_EQ(p.people_margin_m, 0.7);
   EXPECT_EQ(p.max_reverse_m, 4.0);
   EXPECT_EQ(p.forward_search_iterations, 12345);

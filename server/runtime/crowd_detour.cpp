@@ -1,0 +1,75 @@
+#include "server/runtime/crowd_detour.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bisnav {
+
+namespace {
+
+constexpr double kPathStepM = 0.5;  // spacing of the path points the corridor is tested against
+constexpr int kMaxPathPoints = 160;
+
+std::size_t sampleAt(const Trajectory& t, double tau) {
+  if (t.samples.empty() || t.dt <= 0.0) return 0;
+  const double k = std::floor(std::max(0.0, tau) / t.dt + 1e-9);
+  return std::min(t.samples.size() - 1, static_cast<std::size_t>(k));
+}
+
+}  // namespace
+
+int CrowdAheadMonitor::count(const Trajectory& trajectory, double tau, const BlindZoneGuard& memory, double now) const {
+  if (trajectory.empty() || memory.remembered() == 0) return 0;
+  std::array<Vec2, kMaxPathPoints> pts;
+  int n = 0;
+  const std::size_t i0 = sampleAt(trajectory, tau);
+  const double s0 = trajectory.samples[i0].s;
+  double next = s0 + opt_.skip_m;
+  for (std::size_t i = i0; i < trajectory.samples.size() && n < kMaxPathPoints; ++i) {
+    const TrajectorySample& p = trajectory.samples[i];
+    if (p.s - s0 > opt_.look_ahead_m) break;
+    if (p.s >= next) {
+      pts[static_cast<std::size_t>(n++)] = p.y;
+      next = p.s + kPathStepM;
+    }
+  }
+  if (n == 0) return 0;
+  const double w2 = opt_.corridor_half_width_m * opt_.corridor_half_width_m;
+  int c = 0;
+  for (int k = 0; k < memory.remembered(); ++k) {
+    const BlindZoneGuard::Entry& e = memory.entry(k);
+    if (now - e.seen > opt_.max_age_s) continue;
+    for (int j = 0; j < n; ++j) {
+      if ((pts[static_cast<std::size_t>(j)] - e.position).squaredNorm() <= w2) {
+        ++c;
+        break;
+      }
+    }
+  }
+  return c;
+}
+
+bool CrowdAheadMonitor::update(int count, double dt) {
+  if (!opt_.enabled) return false;
+  if (cooldown_s_ > 0.0) cooldown_s_ -= dt;
+  held_s_ = count >= opt_.min_pedestrians ? held_s_ + dt : 0.0;
+  if (cooldown_s_ > 0.0 || held_s_ < opt_.persist_s - 1e-9) return false;
+  held_s_ = 0.0;
+  cooldown_s_ = opt_.cooldown_s;
+  return true;
+}
+
+void fillCrowd(const BlindZoneGuard& memory, double now, double max_age_s, CrowdSnapshot& out) {
+  out.n = 0;
+  for (int k = 0; k < memory.remembered() && out.n < CrowdSnapshot::kCapacity; ++k) {
+    const BlindZoneGuard::Entry& e = memory.entry(k);
+    if (now - e.seen <= max_age_s) out.positions[static_cast<std::size_t>(out.n++)] = e.position;
+  }
+}
+
+double remainingLength(const Trajectory& trajectory, double tau) {
+  if (trajectory.empty()) return 0.0;
+  return std::max(0.0, trajectory.samples.back().s - trajectory.samples[sampleAt(trajectory, tau)].s);
+}
+
+}  // namespace bisnav

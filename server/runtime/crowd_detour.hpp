@@ -1,0 +1,71 @@
+#pragma once
+// Crowd detour (issue 6 §5 replanning with "the observed motion of pedestrians", session 11). The
+// avoidance, the governor and the creep let the car through people one by one; a crowd that FILLS the
+// lane ahead (students001: 10-27 pedestrians within 2 m of the next 30 m of the route, against at most
+// 3-5 in zara01, uni_examples, citr_back) holds the car for minutes, and once the car is inside it no
+// replan helps (every way out is full of people too). The 180° laser sees such a crowd 20-50 m ahead,
+// so the car can still take another way round it, as a driver would.
+//
+// CrowdAheadMonitor counts the remembered pedestrians (the blind-zone memory: confirmed tracks, seen
+// at most max_age_s ago) within corridor_half_width_m of the plan's flat-output path between skip_m and
+// look_ahead_m of arc ahead of the nominal point. When the count stays >= min_pedestrians for persist_s
+// it fires once (ReplanReason::kCrowdAhead) and then stays quiet for cooldown_s. The detour is planned
+// by planReplan (replan_planner.hpp) on the current obstacle map with a disc of disc_radius_m round
+// every remembered pedestrian (fillCrowd), forward only first, then with at most the policy's
+// max_reverse_m of reversing unless the reverse gate holds (someone remembered out of view near the car),
+// and taken only when it is at most max_extra_m longer than the rest of the current plan; otherwise the
+// car keeps its plan.
+// Frames: map. No allocation; not thread-safe (the control loop).
+#include <array>
+
+#include "navigation/avoidance/blind_zone_guard.hpp"
+#include "navigation/core/trajectory.hpp"
+
+namespace bisnav {
+
+struct CrowdDetourOptions {
+  bool enabled = true;
+  int min_pedestrians = 8;            // remembered pedestrians in the corridor that make a crowd
+  double corridor_half_width_m = 2.0; // m, each side of the path
+  double skip_m = 2.0;                // m of path ahead not counted (the avoidance's business)
+  double look_ahead_m = 45.0;         // m of path ahead counted (the laser sees 50 m)
+  double max_age_s = 2.0;             // s, sightings older than this do not count
+  double persist_s = 1.0;             // s the count must hold before the check fires
+  double cooldown_s = 20.0;           // s of silence after a firing (taken or not)
+  double disc_radius_m = 1.2;         // m, obstacle disc round each pedestrian for the detour plan
+  double max_extra_m = 60.0;          // m, a detour longer than the rest of the plan by more is refused
+};
+
+// The pedestrians handed to the detour planner (positions, map frame).
+struct CrowdSnapshot {
+  static constexpr int kCapacity = 128;
+  std::array<Vec2, kCapacity> positions{};
+  int n = 0;
+};
+
+class CrowdAheadMonitor {
+ public:
+  explicit CrowdAheadMonitor(const CrowdDetourOptions& options = {}) : opt_(options) {}
+
+  // Pedestrians of `memory` seen at most max_age_s before `now` within the corridor of `trajectory`
+  // between skip_m and look_ahead_m of arc ahead of the sample at nominal time `tau`.
+  int count(const Trajectory& trajectory, double tau, const BlindZoneGuard& memory, double now) const;
+  // One tick with this tick's count: true when the check fires (count held >= min_pedestrians for
+  // persist_s, not within cooldown_s of the last firing).
+  bool update(int count, double dt);
+  void reset() { held_s_ = 0.0; cooldown_s_ = 0.0; }
+  const CrowdDetourOptions& options() const { return opt_; }
+
+ private:
+  CrowdDetourOptions opt_;
+  double held_s_ = 0.0;
+  double cooldown_s_ = 0.0;
+};
+
+// Every pedestrian of `memory` seen at most max_age_s before `now` (the crowd the detour keeps clear of).
+void fillCrowd(const BlindZoneGuard& memory, double now, double max_age_s, CrowdSnapshot& out);
+
+// Arc length (m) of the plan's flat-output path left after nominal time tau.
+double remainingLength(const Trajectory& trajectory, double tau);
+
+}  // namespace bisnav
