@@ -4,7 +4,7 @@
 // Scenario options (docs/simulator.md): --replay-walk S sets walk_in_s and walk_out_s of every replay
 // entry to S, --spawn-clearance M their spawn_clearance_m to M; --rear-laser adds a second laser on the
 // middle of the rear bumper facing back (271 beams over 270 deg, 20 m, every 0.1 s, sigma 1 cm) unless
-// the scenario has its own rear_laser.
+// the scenario has its own rear_laser; --duration S replaces the scenario's simulated time limit.
 // run prints the metrics object (scenario_runner.hpp); batch runs seeds S..S+N-1 (S = 1) and
 // summarises every numeric metric generically (mean, min, max, p50, and the seeds of min and max)
 // and every boolean metric as a rate (with the seeds where it was false). Nested objects are
@@ -81,12 +81,13 @@ nlohmann::json summarise(const std::vector<std::pair<std::uint64_t, nlohmann::js
 int usage(const std::string& why) {
   std::fprintf(stderr, "bisnav sim: %s\nusage: bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json]\n"
                        "       bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json]\n"
-                       "  options (both): [--replay-walk S (0..60 s)] [--spawn-clearance M (0..100 m)] [--rear-laser]\n", why.c_str());
+                       "  options (both): [--replay-walk S (0..60 s)] [--spawn-clearance M (0..100 m)] [--rear-laser]\n"
+                       "                  [--duration S (0.1..1e6 s, the scenario's time limit)]\n", why.c_str());
   return 2;
 }
 
 // --replay-walk / --spawn-clearance onto every replay entry of `sc` (range errors name the option),
-// --rear-laser.
+// --rear-laser, --duration (the scenario's simulated time limit).
 void applyScenarioOptions(const Args& args, ScenarioConfig* sc) {
   if (args.flag("rear-laser") && !sc->sim.rear_laser)
     sc->sim.rear_laser = sim::rearBumperLaser(FootprintBox::of(sc->vehicle.footprint).x_min);
@@ -98,6 +99,11 @@ void applyScenarioOptions(const Args& args, ScenarioConfig* sc) {
   for (auto& r : sc->replays) {
     if (args.has("replay-walk")) r.placement.walk_in_s = r.placement.walk_out_s = number("replay-walk", 60.0);
     if (args.has("spawn-clearance")) r.placement.spawn_clearance_m = number("spawn-clearance", 100.0);
+  }
+  if (args.has("duration")) {
+    const double d = args.num("duration", 0.0);
+    if (!(d >= 0.1 && d <= 1e6)) throw UsageError("--duration must be in [0.1, 1e6] s");
+    sc->duration = d;
   }
   if (sc->replays.empty() && (args.has("replay-walk") || args.has("spawn-clearance")))
     throw UsageError("the scenario has no replayed pedestrians for --replay-walk / --spawn-clearance");
@@ -113,7 +119,7 @@ int cmdSim(int argc, char** argv) {
     if (pos.size() != 2) return usage("expected one scenario file after '" + pos[0] + "'");
     const std::string& file = pos[1];
     if (pos[0] == "run") {
-      args.allowOnly({"seed", "realtime", "log", "json", "replay-walk", "spawn-clearance", "rear-laser"});
+      args.allowOnly({"seed", "realtime", "log", "json", "replay-walk", "spawn-clearance", "rear-laser", "duration"});
       RunOptions opt;
       if (args.has("seed")) {
         const long s = args.integer("seed", 1);
@@ -146,7 +152,7 @@ int cmdSim(int argc, char** argv) {
       return 0;
     }
     if (pos[0] == "batch") {
-      args.allowOnly({"seeds", "seed0", "json", "replay-walk", "spawn-clearance", "rear-laser"});
+      args.allowOnly({"seeds", "seed0", "json", "replay-walk", "spawn-clearance", "rear-laser", "duration"});
       const long n = args.integer("seeds", 0);
       if (n < 1 || n > 100000) throw UsageError("--seeds N must be in [1, 100000]");
       const long s0 = args.integer("seed0", 1);

@@ -1,4 +1,4 @@
-// Runs the real `bisnav sim run` with the replay options (--replay-walk, --spawn-clearance) on a
+// Runs the real `bisnav sim run` with the replay options (--replay-walk, --spawn-clearance), --rear-laser and --duration on a
 // one-pedestrian scenario written here, and their bad values (exit 2, one line naming the option).
 #include <gtest/gtest.h>
 
@@ -54,6 +54,15 @@ TEST(CliSim, RearLaserAddsASecondLasersScans) {
     if (rear) EXPECT_NEAR(j["rear_scans"].get<double>(), 4.0 / 0.1, 1.0);  // a scan every 0.1 s for 4 s
     else EXPECT_EQ(j["rear_scans"], 0);
   }
+}
+
+TEST(CliSim, DurationReplacesTheScenariosTimeLimit) {
+  const CliRun r = runCli("sim run " + scenario() + " --json --duration 1.5");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NEAR(nlohmann::json::parse(r.out)["sim_time_s"].get<double>(), 1.5, 0.06);  // the file says 4 s
+  const CliRun bad = runCli("sim batch " + scenario() + " --seeds 1 --duration 0");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--duration must be in [0.1, 1e6] s"), std::string::npos) << bad.out;
 }
 
 TEST(CliSim, BadReplayOptionsNameTheOption) {
