@@ -23,6 +23,7 @@ bisnavd:
     realtime_priority: 10            # SCHED_FIFO priority of the control thread (0 = off; falls back with a log line)
     # actuator_lag: {steer_s: 0.1, speed_s: 0.3}   # servo time constants the flat law leads (default: the simulator's steer_tau / speed_tau; 0 with can)
     static_relief: true              # avoidance: returns the stored map explains count farther while on the plan (docs/execution.md)
+    crowd_detour: true               # replan round a crowd that fills the path ahead (needs static_relief; docs/execution.md "Session 11")
   backend:
     vehicle: sim                     # sim | can   (can: drivers/can CanVehicle, docs/can.md)
     laser: sim                       # sim | sick  (sim needs vehicle: sim; sick: drivers/laser SickLaser, docs/laser.md)
