@@ -12,8 +12,9 @@ constexpr int kMaxPathPoints = 160;
 
 std::size_t sampleAt(const Trajectory& t, double tau) {
   if (t.samples.empty() || t.dt <= 0.0) return 0;
-  const double k = std::floor(std::max(0.0, tau) / t.dt + 1e-9);
-  return std::min(t.samples.size() - 1, static_cast<std::size_t>(k));
+  const double last = static_cast<double>(t.samples.size() - 1);
+  const double k = std::min(std::floor(std::max(0.0, tau) / t.dt + 1e-9), last);  // NaN-safe: max(0, NaN) = 0
+  return static_cast<std::size_t>(k);
 }
 
 }  // namespace

@@ -119,6 +119,9 @@ TEST(CrowdDetour, TheSnapshotHoldsTheFreshSightingsAndTheRemainingLengthIsTheArc
   EXPECT_NEAR(remainingLength(plan, 0.0), 30.0, 1e-9);
   EXPECT_NEAR(remainingLength(plan, 12.5), 17.5, 1e-9);
   EXPECT_NEAR(remainingLength(plan, 99.0), 0.0, 1e-9);
+  EXPECT_NEAR(remainingLength(plan, 1e300), 0.0, 1e-9);  // clamped before the index conversion
+  EXPECT_NEAR(remainingLength(plan, std::nan("")), 30.0, 1e-9);
+  EXPECT_EQ(CrowdAheadMonitor().count(Trajectory{}, 0.0, guard, now), 0);
 }
 
 // Two rooms joined by two parallel lanes: lane A (y 5..11) straight from the start to the goal, lane B
