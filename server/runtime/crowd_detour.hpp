@@ -11,9 +11,9 @@
 // look_ahead_m of arc ahead of the nominal point. When the count stays >= min_pedestrians for persist_s
 // it fires once (ReplanReason::kCrowdAhead) and then stays quiet for cooldown_s. The detour is planned
 // by planReplan (replan_planner.hpp) on the current obstacle map with a disc of disc_radius_m round
-// every remembered pedestrian (fillCrowd), forward only first, then with at most the policy's
+// every remembered pedestrian (fillCrowd): the planner's own choice with at most the policy's
 // max_reverse_m of reversing unless the reverse gate holds (someone remembered out of view near the car),
-// and taken only when it is at most max_extra_m longer than the rest of the current plan; otherwise the
+// else forward only; taken only when it is at most max_extra_m longer than the rest of the current plan; otherwise the
 // car keeps its plan.
 // Frames: map. No allocation; not thread-safe (the control loop).
 #include <array>

@@ -51,23 +51,24 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
     field = std::make_shared<const DistanceField>(buildDistanceField(grid));
     PlannerOptions wide = options;  // a way round a crowd is often a loop round a row (see forward_search_iterations)
     wide.search_iterations = std::max(options.search_iterations, kCrowdSearchIterations);
-    PlannerOptions fo = wide;
-    fo.allow_reverse = false;
-    out.result = attemptFromHere(field, fo, full);
+    // With reversing allowed first (the planner's own choice, e.g. back into the aisle the car came
+    // from) unless the reverse gate holds or it reverses farther than max_reverse_m; then forward only.
     out.people_margin_m = full;
-    out.forward_only = out.result.status == PlanStatus::kExact;
-    if (out.result.status != PlanStatus::kExact && out.result.status != PlanStatus::kCancelled && options.allow_reverse &&
-        !policy.forward_first) {
+    bool done = false;
+    if (options.allow_reverse && !policy.forward_first) {
       PlanResult r = attemptFromHere(field, wide, full);
-      if (r.status == PlanStatus::kExact) {
-        out.reverse_m = reverseLength(r.trajectory);
-        if (out.reverse_m <= policy.max_reverse_m) {
-          out.result = std::move(r);
-        } else {
-          out.result.message = "rejected: the detour round the crowd reverses " + std::to_string(out.reverse_m) +
-                               " m (front laser only)";
-        }
+      if (r.status == PlanStatus::kExact) out.reverse_m = reverseLength(r.trajectory);
+      if (r.status == PlanStatus::kCancelled || (r.status == PlanStatus::kExact && out.reverse_m <= policy.max_reverse_m)) {
+        out.result = std::move(r);
+        done = true;
       }
+    }
+    if (!done) {
+      PlannerOptions fo = wide;
+      fo.allow_reverse = false;
+      out.result = attemptFromHere(field, fo, full);
+      out.forward_only = out.result.status == PlanStatus::kExact;
+      if (out.forward_only) out.reverse_m = 0.0;
     }
     out.crowd_detour = out.result.status == PlanStatus::kExact;
     if (out.crowd_detour && policy.max_length_m > 0.0 && out.result.length_m > policy.max_length_m) {

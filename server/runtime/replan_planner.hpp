@@ -50,8 +50,8 @@ struct ReplanPolicy {
   // Scenario key planner.forward_search_iterations, bisnavd planner.replan.forward_search_iterations.
   long forward_search_iterations = 0;
   // Crowd detour (crowd_detour.hpp, a kCrowdAhead request): a disc of crowd_radius_m round each of these
-  // pedestrians joins the obstacles, the plan is searched forward only (the car is driving on), with the
-  // people margin once and no fallback, and refused when longer than max_length_m (0 = no bound): the car
+  // pedestrians joins the obstacles, the plan is searched with reversing (kept when it reverses at most
+  // max_reverse_m and forward_first is false), else forward only, with the people margin once and no fallback, and refused when longer than max_length_m (0 = no bound): the car
   // then keeps its plan.
   std::vector<Vec2> crowd;
   double crowd_radius_m = 1.2;

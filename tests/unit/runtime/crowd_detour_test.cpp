@@ -132,7 +132,7 @@ struct TwoLanes {
   PlanRequest req;
 };
 
-TwoLanes twoLanes() {
+TwoLanes twoLanes(double lane_a_y0 = 5.0, double lane_a_y1 = 11.0) {
   TwoLanes w;
   OccupancyGrid& g = w.stored;
   g.geometry.resolution = 0.2;
@@ -148,7 +148,7 @@ TwoLanes twoLanes() {
   };
   free(0.5, 0.5, 12.0, 29.5);
   free(40.0, 0.5, 51.5, 29.5);
-  free(12.0, 5.0, 40.0, 11.0);
+  free(12.0, lane_a_y0, 40.0, lane_a_y1);
   free(12.0, 19.0, 40.0, 25.0);
   w.field = buildDistanceField(g);
   w.req.start = VehicleState{6.0, 8.0, 0.0, 0.0, 0.0};
@@ -208,6 +208,45 @@ TEST(CrowdDetour, ATooLongDetourOrNoWayRoundLeavesTheCarOnItsPlan) {
   const ReplanOutcome none = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 0);
   EXPECT_NE(none.result.status, PlanStatus::kExact);
   EXPECT_FALSE(none.crowd_detour);
+}
+
+TEST(CrowdDetour, AReversingDetourIsTakenWithinMaxReverseUnlessTheReverseGateHolds) {
+  // A room (x < 12) and a 2 m wide dead-end lane the car stands in, facing its end; the goal in the room:
+  // the only way reverses about 20 m; somebody stands in the room's far corner.
+  const auto model = test::cycab();
+  TwoLanes w = twoLanes();
+  OccupancyGrid& g = w.stored;
+  g.cells.assign(g.geometry.cells(), OccupancyGrid::kOccupied);
+  for (int r = 0; r < g.geometry.height; ++r)
+    for (int c = 0; c < g.geometry.width; ++c) {
+      const Vec2 p = g.geometry.cellCentre(c, r);
+      if ((p.x() >= 0.5 && p.x() <= 12.0 && p.y() >= 0.5 && p.y() <= 15.5) || (p.x() >= 12.0 && p.x() <= 40.0 && p.y() >= 7.0 && p.y() <= 9.0))
+        g.cells[g.geometry.index(c, r)] = OccupancyGrid::kFree;
+    }
+  w.field = buildDistanceField(g);
+  w.req.start = VehicleState{30.05, 8.0, 0.0, 0.0, 0.0};
+  w.req.goal = Pose2{5.0, 8.0, M_PI};
+  ReplanPolicy policy;
+  policy.crowd = {Vec2(2.0, 14.0)};
+  policy.max_reverse_m = 40.0;
+  const ReplanOutcome back = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 0);
+  ASSERT_EQ(back.result.status, PlanStatus::kExact) << back.result.message;
+  EXPECT_TRUE(back.crowd_detour);
+  EXPECT_FALSE(back.forward_only);
+  EXPECT_GT(back.reverse_m, 10.0);
+  EXPECT_NEAR(reverseLength(back.result.trajectory), back.reverse_m, 1e-9);
+  // Farther than max_reverse_m, or the reverse gate holds: forward only, and there is no forward way.
+  policy.max_reverse_m = 10.0;
+  const ReplanOutcome bounded = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 0);
+  EXPECT_NE(bounded.result.status, PlanStatus::kExact);
+  EXPECT_FALSE(bounded.crowd_detour);
+  EXPECT_TRUE(bounded.attempts.back().forward_only);
+  policy.max_reverse_m = 40.0;
+  policy.forward_first = true;
+  const ReplanOutcome gated = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 3);
+  EXPECT_NE(gated.result.status, PlanStatus::kExact);
+  ASSERT_EQ(gated.attempts.size(), 1u);
+  EXPECT_TRUE(gated.attempts.front().forward_only);
 }
 
 TEST(CrowdDetour, ThePolicyCarriesTheRequestsCrowdAndLengthBound) {
