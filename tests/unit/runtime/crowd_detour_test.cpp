@@ -11,6 +11,7 @@
 #include "navigation/mapping/distance_field.hpp"
 #include "server/runtime/mission_runner.hpp"
 #include "server/runtime/replan_planner.hpp"
+#include "tests/unit/runtime/replan_worlds.hpp"
 #include "tests/unit/test_scans.hpp"
 #include "tests/unit/test_vehicle.hpp"
 
@@ -126,42 +127,20 @@ TEST(CrowdDetour, TheSnapshotHoldsTheFreshSightingsAndTheRemainingLengthIsTheArc
 
 // Two rooms joined by two parallel lanes: lane A (y 5..11) straight from the start to the goal, lane B
 // (y 19..25) the way round.
-struct TwoLanes {
-  OccupancyGrid stored;
-  DistanceField field;
-  PlanRequest req;
-};
-
-TwoLanes twoLanes(double lane_a_y0 = 5.0, double lane_a_y1 = 11.0) {
-  TwoLanes w;
-  OccupancyGrid& g = w.stored;
-  g.geometry.resolution = 0.2;
-  g.geometry.width = 260;  // 52 m
-  g.geometry.height = 150; // 30 m
-  g.cells.assign(g.geometry.cells(), OccupancyGrid::kOccupied);
-  const auto free = [&](double x0, double y0, double x1, double y1) {
-    for (int r = 0; r < g.geometry.height; ++r)
-      for (int c = 0; c < g.geometry.width; ++c) {
-        const Vec2 p = g.geometry.cellCentre(c, r);
-        if (p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1) g.cells[g.geometry.index(c, r)] = OccupancyGrid::kFree;
-      }
-  };
-  free(0.5, 0.5, 12.0, 29.5);
-  free(40.0, 0.5, 51.5, 29.5);
-  free(12.0, lane_a_y0, 40.0, lane_a_y1);
-  free(12.0, 19.0, 40.0, 25.0);
-  w.field = buildDistanceField(g);
+test::PlanningWorld twoLanes() {
+  test::PlanningWorld w;
+  w.stored = test::grid(52.0, 30.0, 0.2, OccupancyGrid::kOccupied);
+  test::setBox(w.stored, 0.5, 0.5, 12.0, 29.5, OccupancyGrid::kFree);
+  test::setBox(w.stored, 40.0, 0.5, 51.5, 29.5, OccupancyGrid::kFree);
+  test::setBox(w.stored, 12.0, 5.0, 40.0, 11.0, OccupancyGrid::kFree);
+  test::setBox(w.stored, 12.0, 19.0, 40.0, 25.0, OccupancyGrid::kFree);
+  w.field = buildDistanceField(w.stored);
   w.req.start = VehicleState{6.0, 8.0, 0.0, 0.0, 0.0};
   w.req.goal = Pose2{46.0, 8.0, 0.0};
   return w;
 }
 
-PlannerOptions plannerOptions() {
-  PlannerOptions o;
-  o.budget_s = 20.0;
-  o.safety_margin_m = 0.15;
-  return o;
-}
+PlannerOptions plannerOptions() { return test::replanTestOptions(20.0); }
 
 double maxY(const Trajectory& t) {
   double y = -1e9;
@@ -173,7 +152,7 @@ const std::vector<Vec2> kCrowdInLaneA{{24, 6.5}, {24, 8}, {24, 9.5}, {27, 6.5}, 
 
 TEST(CrowdDetour, TheDetourTakesTheOtherLaneClearOfTheCrowd) {
   const auto model = test::cycab();
-  const TwoLanes w = twoLanes();
+  const test::PlanningWorld w = twoLanes();
   const ReplanOutcome direct = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), ReplanPolicy{}, 0);
   ASSERT_EQ(direct.result.status, PlanStatus::kExact) << direct.result.message;
   EXPECT_LT(maxY(direct.result.trajectory), 12.0);  // lane A
@@ -193,7 +172,7 @@ TEST(CrowdDetour, TheDetourTakesTheOtherLaneClearOfTheCrowd) {
 
 TEST(CrowdDetour, ATooLongDetourOrNoWayRoundLeavesTheCarOnItsPlan) {
   const auto model = test::cycab();
-  const TwoLanes w = twoLanes();
+  const test::PlanningWorld w = twoLanes();
   ReplanPolicy policy;
   policy.crowd = kCrowdInLaneA;
   policy.max_length_m = 45.0;  // the way round lane B is longer
@@ -211,21 +190,9 @@ TEST(CrowdDetour, ATooLongDetourOrNoWayRoundLeavesTheCarOnItsPlan) {
 }
 
 TEST(CrowdDetour, AReversingDetourIsTakenWithinMaxReverseUnlessTheReverseGateHolds) {
-  // A room (x < 12) and a 2 m wide dead-end lane the car stands in, facing its end; the goal in the room:
-  // the only way reverses about 20 m; somebody stands in the room's far corner.
+  // test::deadEndLane: the only way reverses about 20 m; somebody stands in the room's far corner.
   const auto model = test::cycab();
-  TwoLanes w = twoLanes();
-  OccupancyGrid& g = w.stored;
-  g.cells.assign(g.geometry.cells(), OccupancyGrid::kOccupied);
-  for (int r = 0; r < g.geometry.height; ++r)
-    for (int c = 0; c < g.geometry.width; ++c) {
-      const Vec2 p = g.geometry.cellCentre(c, r);
-      if ((p.x() >= 0.5 && p.x() <= 12.0 && p.y() >= 0.5 && p.y() <= 15.5) || (p.x() >= 12.0 && p.x() <= 40.0 && p.y() >= 7.0 && p.y() <= 9.0))
-        g.cells[g.geometry.index(c, r)] = OccupancyGrid::kFree;
-    }
-  w.field = buildDistanceField(g);
-  w.req.start = VehicleState{30.05, 8.0, 0.0, 0.0, 0.0};
-  w.req.goal = Pose2{5.0, 8.0, M_PI};
+  const test::PlanningWorld w = test::deadEndLane();
   ReplanPolicy policy;
   policy.crowd = {Vec2(2.0, 14.0)};
   policy.max_reverse_m = 40.0;

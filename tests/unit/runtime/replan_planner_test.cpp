@@ -10,27 +10,15 @@
 #include "navigation/kinematics/vehicle_params.hpp"
 #include "navigation/mapping/distance_field.hpp"
 #include "server/runtime/mission_runner.hpp"
+#include "tests/unit/runtime/replan_worlds.hpp"
 #include "tests/unit/test_vehicle.hpp"
 
 namespace bisnav {
 namespace {
 
-OccupancyGrid grid(double w, double h, double res, std::uint8_t fill) {
-  OccupancyGrid g;
-  g.geometry.width = static_cast<int>(std::lround(w / res));
-  g.geometry.height = static_cast<int>(std::lround(h / res));
-  g.geometry.resolution = res;
-  g.cells.assign(g.geometry.cells(), fill);
-  return g;
-}
-
-void setBox(OccupancyGrid& g, double x0, double y0, double x1, double y1, std::uint8_t v) {
-  for (int r = 0; r < g.geometry.height; ++r)
-    for (int c = 0; c < g.geometry.width; ++c) {
-      const Vec2 p = g.geometry.cellCentre(c, r);
-      if (p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1) g.cells[g.geometry.index(c, r)] = v;
-    }
-}
+using test::deadEndLane;
+using test::grid;
+using test::setBox;
 
 // A scan with one beam straight ahead of R (laser at R) hitting at `range`, seen twice.
 std::vector<ScanAt> personAhead(const Pose2& car, float range) {
@@ -41,31 +29,7 @@ std::vector<ScanAt> personAhead(const Pose2& car, float range) {
   return {{s, car}, {s, car}};
 }
 
-// A room (x < 12) and a 2 m wide dead-end lane (x 12..40) the car stands in, facing the end: the goal
-// in the room can only be reached by reversing about 20 m down the lane.
-struct DeadEndLane {
-  OccupancyGrid stored;
-  DistanceField field;
-  PlanRequest req;
-};
-
-DeadEndLane deadEndLane() {
-  DeadEndLane lane;
-  lane.stored = grid(44.0, 16.0, 0.1, OccupancyGrid::kOccupied);
-  setBox(lane.stored, 0.5, 0.5, 12.0, 15.5, OccupancyGrid::kFree);
-  setBox(lane.stored, 12.0, 7.0, 40.0, 9.0, OccupancyGrid::kFree);
-  lane.field = buildDistanceField(lane.stored);
-  lane.req.start = VehicleState{30.05, 8.0, 0.0, 0.0, 0.0};
-  lane.req.goal = Pose2{5.0, 8.0, M_PI};
-  return lane;
-}
-
-PlannerOptions options() {
-  PlannerOptions o;
-  o.budget_s = 10.0;
-  o.safety_margin_m = 0.15;
-  return o;
-}
+PlannerOptions options() { return test::replanTestOptions(); }
 
 TEST(ReplanPlanner, StartInsideThePeopleMarginFallsBackToHalfThenNone) {
   const auto model = test::cycab();
@@ -94,7 +58,7 @@ TEST(ReplanPlanner, StartInsideThePeopleMarginFallsBackToHalfThenNone) {
 
 TEST(ReplanPlanner, LongReverseIsRejectedWhenPeopleAreRememberedKeptWhenNobodyIs) {
   const auto model = test::cycab();
-  const DeadEndLane lane = deadEndLane();
+  const test::PlanningWorld lane = deadEndLane();
   const OccupancyGrid& stored = lane.stored;
   const DistanceField& field = lane.field;
   const PlanRequest& req = lane.req;
@@ -165,7 +129,7 @@ TEST(ReplanPlanner, ForwardFirstFallsBackToTheUsualPolicyWhenNoForwardPlanExists
   // The dead-end lane: no forward plan; forward_first then plans as before (the reverse kept within
   // max_reverse_m), without repeating the forward-only search.
   const auto model = test::cycab();
-  const DeadEndLane lane = deadEndLane();
+  const test::PlanningWorld lane = deadEndLane();
   const OccupancyGrid& stored = lane.stored;
   const DistanceField& field = lane.field;
   const PlanRequest& req = lane.req;
