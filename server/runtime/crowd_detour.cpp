@@ -68,6 +68,11 @@ void fillCrowd(const BlindZoneGuard& memory, double now, double max_age_s, Crowd
   }
 }
 
+void appendCrowd(const CrowdSnapshot& from, CrowdSnapshot& to) {
+  for (int k = 0; k < from.n && to.n < CrowdSnapshot::kCapacity; ++k)
+    to.positions[static_cast<std::size_t>(to.n++)] = from.positions[static_cast<std::size_t>(k)];
+}
+
 double remainingLength(const Trajectory& trajectory, double tau) {
   if (trajectory.empty()) return 0.0;
   return std::max(0.0, trajectory.samples.back().s - trajectory.samples[sampleAt(trajectory, tau)].s);

@@ -310,6 +310,14 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     }
     selector_.start(tau0);
     monitor_.reset();
+    // A crowd detour taken: its crowd is remembered for the later replans. Any plan that is not an
+    // answer to a request (a new mission) forgets it.
+    if (replan_pending_ && pending_reason_ == ReplanReason::kCrowdAhead) {
+      detour_crowd_ = pending_crowd_;
+      detour_t_ = now;
+    } else if (!replan_pending_) {
+      detour_crowd_.n = 0;
+    }
     replan_pending_ = false;
   }
   // 5. Arrival: R within the tolerances of the goal at the end of the plan.
@@ -483,10 +491,16 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     req.goal = opt_.goal;
     req.reason = rr;
     req.t = now;
+    const bool remembered = detour_crowd_.n > 0 && now - detour_t_ <= opt_.crowd_detour.memory_s;
     if (rr == ReplanReason::kCrowdAhead) {
       fillCrowd(blind_, now, opt_.crowd_detour.max_age_s, req.crowd);
+      if (remembered) appendCrowd(detour_crowd_, req.crowd);
       req.remaining_m = remainingLength(*trajectory_, sel.tau);
+      pending_crowd_ = req.crowd;
+    } else if (remembered) {
+      req.crowd = detour_crowd_;
     }
+    pending_reason_ = rr;
     replan_pending_ = true;
     tel_.replan = rr;
     planner_(req);

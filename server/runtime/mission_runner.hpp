@@ -124,8 +124,10 @@ struct ReplanRequest {
   Pose2 goal;
   ReplanReason reason = ReplanReason::kNone;
   double t = 0.0;          // s, clock time of the request
-  // kCrowdAhead only: the remembered pedestrians to keep clear of, and the arc length left on the
-  // current plan (a detour longer by more than CrowdDetourOptions::max_extra_m is refused).
+  // kCrowdAhead: the remembered pedestrians to keep clear of (with the crowd of a detour taken within
+  // CrowdDetourOptions::memory_s), and the arc length left on the current plan (a detour longer by more
+  // than max_extra_m is refused). Any other reason: the crowd of a detour taken within memory_s (else
+  // empty), to be planned round first (crowd_detour.hpp).
   CrowdSnapshot crowd;
   double remaining_m = 0.0;
 };
@@ -287,6 +289,10 @@ class MissionRunner {
   bool first_tick_ = true;
   bool arrived_ = false;
   bool replan_pending_ = false;
+  ReplanReason pending_reason_ = ReplanReason::kNone;
+  CrowdSnapshot pending_crowd_;  // the crowd of the pending kCrowdAhead request
+  CrowdSnapshot detour_crowd_;   // the crowd of the last detour taken (crowd_detour.hpp memory_s)
+  double detour_t_ = -1e9;       // s, clock time that detour was taken
   double request_t_ = -1.0;  // s, clock time of the last replan request (hand-over window); < 0: none
   static constexpr double kHandOverSlackS = 2.0;  // s, beyond the time since the request (the car may have been slowed or sped up)
   std::uint64_t replans_ = 0;

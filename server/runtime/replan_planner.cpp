@@ -78,7 +78,9 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
       out.result.message = "rejected: the detour round the crowd is " + std::to_string(out.result.length_m) +
                            " m, longer than the bound " + std::to_string(policy.max_length_m) + " m";
     }
-    return out;
+    if (out.crowd_detour || !policy.crowd_fallback) return out;
+    out.forward_only = false;  // no way round the remembered crowd: the ordinary sequence below
+    out.reverse_m = 0.0;
   }
   std::vector<double> margins{full};
   if (full > 0.0) margins.insert(margins.end(), {0.5 * full, 0.0});
@@ -151,11 +153,14 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
 ReplanPolicy replanPolicyFor(const MissionRunner* runner, const ReplanRequest& request, double people_margin_m,
                              double max_reverse_m, long forward_search_iterations) {
   ReplanPolicy policy;
-  if (request.reason == ReplanReason::kCrowdAhead && request.crowd.n > 0) {
+  if (request.crowd.n > 0) {
     const CrowdDetourOptions crowd = runner ? runner->options().crowd_detour : CrowdDetourOptions{};
     policy.crowd.assign(request.crowd.positions.begin(), request.crowd.positions.begin() + request.crowd.n);
     policy.crowd_radius_m = crowd.disc_radius_m;
-    policy.max_length_m = request.remaining_m + crowd.max_extra_m;
+    if (request.reason == ReplanReason::kCrowdAhead)
+      policy.max_length_m = request.remaining_m + crowd.max_extra_m;
+    else
+      policy.crowd_fallback = true;
   }
   policy.people_margin_m = people_margin_m;
   policy.max_reverse_m = max_reverse_m;

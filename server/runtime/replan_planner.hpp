@@ -51,11 +51,14 @@ struct ReplanPolicy {
   long forward_search_iterations = 0;
   // Crowd detour (crowd_detour.hpp, a kCrowdAhead request): a disc of crowd_radius_m round each of these
   // pedestrians joins the obstacles, the plan is searched with reversing (kept when it reverses at most
-  // max_reverse_m and forward_first is false), else forward only, with the people margin once and no fallback, and refused when longer than max_length_m (0 = no bound): the car
-  // then keeps its plan.
+  // max_reverse_m and forward_first is false), else forward only, with the people margin once and no
+  // fallback, and refused when longer than max_length_m (0 = no bound): the car then keeps its plan.
+  // crowd_fallback (any other reason, the crowd of a detour taken before): when there is no plan round
+  // the crowd, the ordinary people-margin sequence follows.
   std::vector<Vec2> crowd;
   double crowd_radius_m = 1.2;
   double max_length_m = 0.0;
+  bool crowd_fallback = false;
 };
 
 struct ReplanAttempt {
@@ -74,7 +77,7 @@ struct ReplanOutcome {
   bool forward_only = false;       // result is the forward-only re-plan
   bool rejected_reverse = false;   // an exact plan existed but reversed too far among remembered people
   bool stored_only = false;        // result is the forward_first plan on the stored map alone
-  bool crowd_detour = false;       // planned round policy.crowd (a kCrowdAhead request)
+  bool crowd_detour = false;       // planned round policy.crowd
   std::vector<ReplanAttempt> attempts;  // in order
 };
 
@@ -87,7 +90,8 @@ struct ReplanRequest;
 // the configured people margin, reverse bound and forward search budget; forward_first while the runner's
 // reverse gate holds reverse (a static map set, so its tracks are pedestrians, and someone remembered
 // near the car out of the laser's view); for a kCrowdAhead request the crowd, the runner's disc radius
-// and the length bound (remaining_m + max_extra_m). runner may be null (no gate: forward_first false).
+// and the length bound (remaining_m + max_extra_m); for another reason with a crowd (a detour's, kept
+// for memory_s) that crowd with crowd_fallback and no bound. runner may be null (no gate: forward_first false).
 ReplanPolicy replanPolicyFor(const MissionRunner* runner, const ReplanRequest& request, double people_margin_m,
                              double max_reverse_m, long forward_search_iterations);
 

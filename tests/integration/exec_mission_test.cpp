@@ -74,6 +74,29 @@ TEST(ExecMission, ACrowdFillingTheLaneAheadIsGoneRound) {
   EXPECT_EQ(m["collisions"]["static"].get<int>(), 0);
 }
 
+// CITR vci_front: a group of 8 walking head-on across the whole lane (2-4 of them within 2 m of the
+// path) every 6.8 s. The lane-wide corridor (corridor_half_width_m 4 m) sees it as a crowd and the car
+// goes round by the west aisle and lane 2; seed 2's later deviation replan keeps to the way round (the
+// detour's crowd remembered, memory_s) instead of leading the car back into the group.
+TEST(ExecMission, AGroupWalkingHeadOnAcrossTheLaneIsGoneRoundAndStaysGoneRound) {
+  if (!std::filesystem::exists("../shared/data/citr_vehicle_crowd/vci_front/front_interaction_01_traj_ped_filtered.csv"))
+    GTEST_SKIP() << "../shared/data/citr_vehicle_crowd is absent (public CITR data)";
+  const nlohmann::json m = run("config/scenarios/exec_citr_front.yaml", 2);
+  ASSERT_TRUE(m.contains("replan_log")) << m.dump(1);
+  const nlohmann::json& log = m["replan_log"];
+  ASSERT_GE(log.size(), 2u) << log.dump(1);
+  EXPECT_EQ(log[0]["reason"], "crowd_ahead") << log[0].dump(1);
+  EXPECT_TRUE(log[0]["crowd_detour"].get<bool>()) << log[0].dump(1);
+  EXPECT_LT(log[0]["from"][0].get<double>(), 25.0);  // well before the group (x 35..47)
+  EXPECT_NE(log[1]["reason"], "crowd_ahead") << log[1].dump(1);
+  EXPECT_GT(log[1]["crowd"].get<int>(), 0) << log[1].dump(1);  // the remembered crowd
+  EXPECT_TRUE(log[1]["crowd_detour"].get<bool>()) << log[1].dump(1);
+  EXPECT_TRUE(m["reached"].get<bool>()) << m.dump(1);
+  EXPECT_EQ(m["collisions"]["pedestrian_at_fault"].get<int>(), 0);
+  EXPECT_EQ(m["collisions"]["static"].get<int>(), 0);
+  EXPECT_GT(m["min_clearance_m"]["pedestrian"].get<double>(), 1.0);
+}
+
 // A crowd_detour value out of range is named, and nothing runs.
 TEST(ExecMission, ACrowdDetourKeyOutOfRangeIsNamed) {
   const std::string file = "config/scenarios/tmp_crowd_detour_key_test.yaml";

@@ -66,6 +66,7 @@ TEST(CrowdDetour, CountsThePeopleInTheCorridorOfThePathAheadOnly) {
   ASSERT_EQ(guard.remembered(), static_cast<int>(all.size()));
   CrowdDetourOptions o;
   o.look_ahead_m = 20.0;
+  o.corridor_half_width_m = 2.0;  // a 4 m corridor (the geometry of the people above)
   const CrowdAheadMonitor m(o);
   const Trajectory plan = straightPlan(60.0);
   EXPECT_EQ(m.count(plan, 0.0, guard, now), static_cast<int>(in_corridor.size()));
@@ -228,8 +229,36 @@ TEST(CrowdDetour, ThePolicyCarriesTheRequestsCrowdAndLengthBound) {
   EXPECT_EQ(p.crowd[1], Vec2(3, 4));
   EXPECT_DOUBLE_EQ(p.max_length_m, 40.0 + CrowdDetourOptions{}.max_extra_m);
   EXPECT_DOUBLE_EQ(p.crowd_radius_m, CrowdDetourOptions{}.disc_radius_m);
-  req.reason = ReplanReason::kBlocked;  // other reasons plan as before
+  EXPECT_FALSE(p.crowd_fallback);
+  // Another reason with a crowd (a taken detour's, remembered by the runner): round it first, no
+  // length bound, the ordinary sequence when there is no way round.
+  req.reason = ReplanReason::kBlocked;
+  const ReplanPolicy kept = replanPolicyFor(nullptr, req, 1.0, 10.0, 0);
+  ASSERT_EQ(kept.crowd.size(), 2u);
+  EXPECT_TRUE(kept.crowd_fallback);
+  EXPECT_DOUBLE_EQ(kept.max_length_m, 0.0);
+  req.crowd.n = 0;  // no crowd: as before
   EXPECT_TRUE(replanPolicyFor(nullptr, req, 1.0, 10.0, 0).crowd.empty());
+}
+
+TEST(CrowdDetour, ARememberedCrowdIsGoneRoundAndWithoutAWayRoundTheOrdinaryPlanFollows) {
+  const auto model = test::cycab();
+  const test::PlanningWorld w = twoLanes();
+  ReplanPolicy policy;
+  policy.crowd = kCrowdInLaneA;
+  policy.crowd_fallback = true;
+  const ReplanOutcome round = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 0);
+  ASSERT_EQ(round.result.status, PlanStatus::kExact) << round.result.message;
+  EXPECT_TRUE(round.crowd_detour);
+  EXPECT_GT(maxY(round.result.trajectory), 18.0);  // lane B
+  // Both lanes full: no way round, so the ordinary plan (lane A) after the crowd attempt.
+  for (const Vec2& p : kCrowdInLaneA) policy.crowd.push_back(p + Vec2(0.0, 14.0));
+  const ReplanOutcome fallback = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 0);
+  ASSERT_EQ(fallback.result.status, PlanStatus::kExact) << fallback.result.message;
+  EXPECT_FALSE(fallback.crowd_detour);
+  EXPECT_LT(maxY(fallback.result.trajectory), 12.0);
+  EXPECT_GE(fallback.attempts.size(), 2u);
+  EXPECT_NE(fallback.attempts.front().status, PlanStatus::kExact);
 }
 
 }  // namespace
