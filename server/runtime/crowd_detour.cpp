@@ -9,6 +9,21 @@ namespace {
 
 constexpr double kPathStepM = 0.5;  // spacing of the path points the corridor is tested against
 constexpr int kMaxPathPoints = 160;
+constexpr double kTouchM = 0.05;    // field distance that counts as touching a mapped obstacle
+
+// Sphere tracing on the field from a to b: true when no point of the segment touches an obstacle.
+bool lineFree(const DistanceField& map, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double len = d.norm();
+  if (!(len > 1e-9)) return map.at(a) > kTouchM;
+  const Vec2 u = d / len;
+  for (double t = 0.0;;) {
+    const double clear = map.at(a + u * std::min(t, len));
+    if (!(clear > kTouchM)) return false;
+    if (t >= len) return true;
+    t += clear;
+  }
+}
 
 std::size_t sampleAt(const Trajectory& t, double tau) {
   if (t.samples.empty() || t.dt <= 0.0) return 0;
@@ -19,7 +34,8 @@ std::size_t sampleAt(const Trajectory& t, double tau) {
 
 }  // namespace
 
-int CrowdAheadMonitor::count(const Trajectory& trajectory, double tau, const BlindZoneGuard& memory, double now) const {
+int CrowdAheadMonitor::count(const Trajectory& trajectory, double tau, const BlindZoneGuard& memory, double now,
+                             const DistanceField* map) const {
   if (trajectory.empty() || memory.remembered() == 0) return 0;
   std::array<Vec2, kMaxPathPoints> pts;
   int n = 0;
@@ -41,7 +57,8 @@ int CrowdAheadMonitor::count(const Trajectory& trajectory, double tau, const Bli
     const BlindZoneGuard::Entry& e = memory.entry(k);
     if (now - e.seen > opt_.max_age_s) continue;
     for (int j = 0; j < n; ++j) {
-      if ((pts[static_cast<std::size_t>(j)] - e.position).squaredNorm() <= w2) {
+      const Vec2& p = pts[static_cast<std::size_t>(j)];
+      if ((p - e.position).squaredNorm() <= w2 && (map == nullptr || map->dist.empty() || lineFree(*map, p, e.position))) {
         ++c;
         break;
       }

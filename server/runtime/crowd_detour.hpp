@@ -25,6 +25,7 @@
 #include <array>
 
 #include "navigation/avoidance/blind_zone_guard.hpp"
+#include "navigation/core/grid.hpp"
 #include "navigation/core/trajectory.hpp"
 
 namespace bisnav {
@@ -55,8 +56,12 @@ class CrowdAheadMonitor {
   explicit CrowdAheadMonitor(const CrowdDetourOptions& options = {}) : opt_(options) {}
 
   // Pedestrians of `memory` seen at most max_age_s before `now` within the corridor of `trajectory`
-  // between skip_m and look_ahead_m of arc ahead of the sample at nominal time `tau`.
-  int count(const Trajectory& trajectory, double tau, const BlindZoneGuard& memory, double now) const;
+  // between skip_m and look_ahead_m of arc ahead of the sample at nominal time `tau`. With the static
+  // map (`map`, the plans' distance field), only those with a free straight line to a path point within
+  // the corridor: people behind a row of parked cars or a wall (on a pavement, in the next aisle) are
+  // not in the lane, however near.
+  int count(const Trajectory& trajectory, double tau, const BlindZoneGuard& memory, double now,
+            const DistanceField* map = nullptr) const;
   // One tick with this tick's count: true when the check fires (count held >= min_pedestrians for
   // persist_s, not within cooldown_s of the last firing).
   bool update(int count, double dt);

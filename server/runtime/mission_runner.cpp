@@ -480,7 +480,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
   ReplanReason rr = monitor_.update({sel.frozen_for_s, out.v, desired.v, sel.dist, at_end, people_near}, dt);
   tel_.blocked_for_s = monitor_.blockedFor();
   // The crowd check (crowd_detour.hpp): pedestrians only where the static map tells them from parked cars.
-  tel_.crowd_ahead = static_map_ ? crowd_.count(*trajectory_, sel.tau, blind_, now) : 0;
+  tel_.crowd_ahead = static_map_ ? crowd_.count(*trajectory_, sel.tau, blind_, now, static_map_.get()) : 0;
   if (!replan_pending_ && planner_ && crowd_.update(tel_.crowd_ahead, dt) && rr == ReplanReason::kNone)
     rr = ReplanReason::kCrowdAhead;
   if (rr != ReplanReason::kNone && !replan_pending_ && planner_) {

@@ -81,6 +81,29 @@ TEST(CrowdDetour, CountsThePeopleInTheCorridorOfThePathAheadOnly) {
   EXPECT_EQ(CrowdAheadMonitor(o).count(plan, 0.0, guard, now), static_cast<int>(all.size()));
 }
 
+TEST(CrowdDetour, PeopleBehindAWallBesideTheLaneDoNotCount) {
+  BlindZoneGuard guard(BlindZoneOptions{}, kRear, kHalf);
+  // Two in the lane (y -2..2), three on a pavement beyond a 0.5 m wall at y 2.2..2.7.
+  const std::vector<Vec2> people{{8, -1.0}, {12, 1.2}, {10, 3.3}, {14, 3.5}, {17, 3.2}};
+  double now = 0.0;
+  remember(guard, people, 0.0, &now);
+  ASSERT_EQ(guard.remembered(), 5);
+  OccupancyGrid g = test::grid(30.0, 10.0, 0.1, OccupancyGrid::kFree);
+  g.geometry.origin = Vec2(-5.0, -5.0);
+  test::setBox(g, -5.0, 2.2, 25.0, 2.7, OccupancyGrid::kOccupied);
+  const DistanceField map = buildDistanceField(g);
+  CrowdDetourOptions o;
+  o.look_ahead_m = 20.0;
+  const CrowdAheadMonitor m(o);  // the 4 m corridor reaches the pavement
+  const Trajectory plan = straightPlan(60.0);
+  EXPECT_EQ(m.count(plan, 0.0, guard, now), 5);
+  EXPECT_EQ(m.count(plan, 0.0, guard, now, &map), 2);
+  // A gap in the wall beside the one at x = 14: a free line from the path, so he counts.
+  test::setBox(g, 13.0, 2.2, 15.0, 2.7, OccupancyGrid::kFree);
+  const DistanceField gap = buildDistanceField(g);
+  EXPECT_EQ(m.count(plan, 0.0, guard, now, &gap), 3);
+}
+
 TEST(CrowdDetour, FiresOnceTheCountHoldsThenStaysQuietForTheCooldown) {
   CrowdDetourOptions o;
   o.min_pedestrians = 3;
