@@ -495,11 +495,11 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     if (rr == ReplanReason::kCrowdAhead) {
       fillCrowd(blind_, now, opt_.crowd_detour.max_age_s, req.crowd);
       if (remembered) appendCrowd(detour_crowd_, req.crowd);
-      req.remaining_m = remainingLength(*trajectory_, sel.tau);
       pending_crowd_ = req.crowd;
     } else if (remembered) {
       req.crowd = detour_crowd_;
     }
+    if (req.crowd.n > 0) req.remaining_m = remainingLength(*trajectory_, sel.tau);
     pending_reason_ = rr;
     replan_pending_ = true;
     tel_.replan = rr;

@@ -127,7 +127,7 @@ struct ReplanRequest {
   // kCrowdAhead: the remembered pedestrians to keep clear of (with the crowd of a detour taken within
   // CrowdDetourOptions::memory_s), and the arc length left on the current plan (a detour longer by more
   // than max_extra_m is refused). Any other reason: the crowd of a detour taken within memory_s (else
-  // empty), to be planned round first (crowd_detour.hpp).
+  // empty), to be planned round first, and remaining_m with it (crowd_detour.hpp).
   CrowdSnapshot crowd;
   double remaining_m = 0.0;
 };

@@ -157,10 +157,8 @@ ReplanPolicy replanPolicyFor(const MissionRunner* runner, const ReplanRequest& r
     const CrowdDetourOptions crowd = runner ? runner->options().crowd_detour : CrowdDetourOptions{};
     policy.crowd.assign(request.crowd.positions.begin(), request.crowd.positions.begin() + request.crowd.n);
     policy.crowd_radius_m = crowd.disc_radius_m;
-    if (request.reason == ReplanReason::kCrowdAhead)
-      policy.max_length_m = request.remaining_m + crowd.max_extra_m;
-    else
-      policy.crowd_fallback = true;
+    policy.max_length_m = request.remaining_m + crowd.max_extra_m;
+    policy.crowd_fallback = request.reason != ReplanReason::kCrowdAhead;
   }
   policy.people_margin_m = people_margin_m;
   policy.max_reverse_m = max_reverse_m;

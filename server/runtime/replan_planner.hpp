@@ -54,7 +54,7 @@ struct ReplanPolicy {
   // max_reverse_m and forward_first is false), else forward only, with the people margin once and no
   // fallback, and refused when longer than max_length_m (0 = no bound): the car then keeps its plan.
   // crowd_fallback (any other reason, the crowd of a detour taken before): when there is no plan round
-  // the crowd, the ordinary people-margin sequence follows.
+  // the crowd (or only a longer one than max_length_m), the ordinary people-margin sequence follows.
   std::vector<Vec2> crowd;
   double crowd_radius_m = 1.2;
   double max_length_m = 0.0;
@@ -91,7 +91,7 @@ struct ReplanRequest;
 // reverse gate holds reverse (a static map set, so its tracks are pedestrians, and someone remembered
 // near the car out of the laser's view); for a kCrowdAhead request the crowd, the runner's disc radius
 // and the length bound (remaining_m + max_extra_m); for another reason with a crowd (a detour's, kept
-// for memory_s) that crowd with crowd_fallback and no bound. runner may be null (no gate: forward_first false).
+// for memory_s) the same with crowd_fallback. runner may be null (no gate: forward_first false).
 ReplanPolicy replanPolicyFor(const MissionRunner* runner, const ReplanRequest& request, double people_margin_m,
                              double max_reverse_m, long forward_search_iterations);
 

@@ -253,13 +253,13 @@ TEST(CrowdDetour, ThePolicyCarriesTheRequestsCrowdAndLengthBound) {
   EXPECT_DOUBLE_EQ(p.max_length_m, 40.0 + CrowdDetourOptions{}.max_extra_m);
   EXPECT_DOUBLE_EQ(p.crowd_radius_m, CrowdDetourOptions{}.disc_radius_m);
   EXPECT_FALSE(p.crowd_fallback);
-  // Another reason with a crowd (a taken detour's, remembered by the runner): round it first, no
-  // length bound, the ordinary sequence when there is no way round.
+  // Another reason with a crowd (a taken detour's, remembered by the runner): round it first within the
+  // same bound, the ordinary sequence when there is no way round or only a longer one.
   req.reason = ReplanReason::kBlocked;
   const ReplanPolicy kept = replanPolicyFor(nullptr, req, 1.0, 10.0, 0);
   ASSERT_EQ(kept.crowd.size(), 2u);
   EXPECT_TRUE(kept.crowd_fallback);
-  EXPECT_DOUBLE_EQ(kept.max_length_m, 0.0);
+  EXPECT_DOUBLE_EQ(kept.max_length_m, 40.0 + CrowdDetourOptions{}.max_extra_m);
   req.crowd.n = 0;  // no crowd: as before
   EXPECT_TRUE(replanPolicyFor(nullptr, req, 1.0, 10.0, 0).crowd.empty());
 }
@@ -282,6 +282,13 @@ TEST(CrowdDetour, ARememberedCrowdIsGoneRoundAndWithoutAWayRoundTheOrdinaryPlanF
   EXPECT_LT(maxY(fallback.result.trajectory), 12.0);
   EXPECT_GE(fallback.attempts.size(), 2u);
   EXPECT_NE(fallback.attempts.front().status, PlanStatus::kExact);
+  // A way round longer than the bound: the ordinary plan too.
+  policy.crowd = kCrowdInLaneA;
+  policy.max_length_m = 45.0;
+  const ReplanOutcome bounded = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 0);
+  ASSERT_EQ(bounded.result.status, PlanStatus::kExact) << bounded.result.message;
+  EXPECT_FALSE(bounded.crowd_detour);
+  EXPECT_LT(maxY(bounded.result.trajectory), 12.0);
 }
 
 }  // namespace
