@@ -46,7 +46,6 @@
 #include "navigation/control/control_law_selector.hpp"
 #include "navigation/control/flat_control_law.hpp"
 #include "navigation/control/replan_monitor.hpp"
-#include "server/runtime/crowd_detour.hpp"
 #include "navigation/control/trajectory_tracking_behaviour.hpp"
 #include "navigation/core/clock.hpp"
 #include "navigation/core/command.hpp"
@@ -55,6 +54,7 @@
 #include "navigation/core/trajectory.hpp"
 #include "navigation/perception/sectors.hpp"
 #include "navigation/perception/tracks.hpp"
+#include "server/runtime/crowd_detour.hpp"
 
 namespace bisnav {
 

@@ -61,13 +61,13 @@ struct RecentObstacleOptions {
 // The stored grid with the recently seen obstacles added (see above). `keep_clear`: R poses in the
 // map frame (start, goal) whose grown footprint box stays as stored. `stored_field`: the distance
 // field of `stored` (needed for live_margin_m > 0; nullptr = every seen cell counts as live).
+OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans,
+                                  const FootprintBox& footprint, const std::vector<Pose2>& keep_clear,
+                                  const RecentObstacleOptions& options = {}, const DistanceField* stored_field = nullptr);
+
 // Marks a disc of `radius` (m) round each of `centres` (map frame) occupied in `grid`, outside the
 // keep-clear footprint boxes (as withRecentObstacles; the crowd detour's pedestrians).
 void markDiscs(OccupancyGrid& grid, const std::vector<Vec2>& centres, double radius, const FootprintBox& footprint,
                const std::vector<Pose2>& keep_clear, double clear_grow_m);
-
-OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans,
-                                  const FootprintBox& footprint, const std::vector<Pose2>& keep_clear,
-                                  const RecentObstacleOptions& options = {}, const DistanceField* stored_field = nullptr);
 
 }  // namespace bisnav
