@@ -163,6 +163,7 @@ PlanResult Planner::plan(const PlanRequest& req) const {
   so.kappa_max = kmax;
   so.rs_radius = 1.0 / kmax;
   so.allow_reverse = options_.allow_reverse;
+  so.reverse_factor = std::max(1.0, options_.reverse_cost_factor);
   // A transition at sigma_max is driven at sharpness_speed_mps: it costs about the distance to
   // brake from cruise speed and to accelerate again.
   {
@@ -256,6 +257,11 @@ PlanResult Planner::plan(const PlanRequest& req) const {
 
   planning_internal::CcSearchResult sr;
   std::vector<FlatPoint> direct = connect(qs, qg, kNoCostBound);
+  // Reverse priced above the default (a replan among people, replan_planner.hpp): a direct connection
+  // that reverses is left to the search, which weighs it against backing out less.
+  if (so.reverse_factor > PlannerOptions{}.reverse_cost_factor &&
+      std::any_of(direct.begin(), direct.end(), [](const FlatPoint& p) { return p.dir < 0; }))
+    direct.clear();
   if (!direct.empty()) {
     sr.waypoints = {qs, qg};
     sr.legs.push_back(std::move(direct));

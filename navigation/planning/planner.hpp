@@ -72,6 +72,9 @@ struct PlannerOptions {
   double kappa_margin = 0.98;   // local paths must keep |kappa| <= kappa_margin * kappaMax()
   int smoothing_iterations = 60;   // shortcut connections tried (count, not time: deterministic)
   bool allow_reverse = true;
+  // Search cost per metre driven in reverse (>= 1; forward costs 1). A replan among people with a front
+  // laser only raises it so that the car backs out no farther than it must (replan_planner.hpp).
+  double reverse_cost_factor = 1.3;
   double rs_radius_factor = 1.1;    // steering-method RS radius = factor / (kappa_margin * kappaMax)
   long search_iterations = 20000;   // search expansions (deterministic budget)
   double cc_step_m = 0.01;          // sample spacing of the curvature-continuous path

@@ -418,10 +418,12 @@ class AutonomousDriver final : public ScenarioDriver {
     for (const ReplanAttempt& a : out.attempts)
       attempts.push_back({{"people_margin_m", a.people_margin_m}, {"safety_margin_m", a.safety_margin_m},
                           {"forward_only", a.forward_only}, {"stored_only", a.stored_only},
+                          {"reverse_cost_factor", a.reverse_cost_factor},
                           {"status", std::string(planStatusName(a.status))}, {"message", a.message}});
     nlohmann::json info = {{"t", req.t}, {"reason", std::string(replanReasonName(req.reason))},
                            {"reverse_m", out.reverse_m}, {"forward_only", out.forward_only},
                            {"forward_first", policy.forward_first}, {"stored_only", out.stored_only},
+                           {"short_reverse", out.short_reverse},
                            {"crowd", policy.crowd.size()}, {"crowd_detour", out.crowd_detour},
                            {"people_margin_m", out.people_margin_m}, {"attempts", std::move(attempts)},
                            {"status", std::string(planStatusName(r.status))}, {"length_m", r.length_m},

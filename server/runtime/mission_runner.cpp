@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <utility>
 
 #include "navigation/control/trajectory_reference.hpp"
@@ -59,6 +60,35 @@ const char* stopReasonName(StopReason r) {
   return "?";
 }
 
+std::vector<Vec2> footprintOutline(const std::vector<Vec2>& polygon, double spacing_m) {
+  std::vector<Vec2> out;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vec2 a = polygon[i], b = polygon[(i + 1) % polygon.size()];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / std::max(spacing_m, 0.01))));
+    for (int k = 0; k < n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));
+  }
+  return out;
+}
+
+double sweptStaticClearance(const VehicleModel& model, const VehicleState& from, double phi, int direction,
+                            const std::vector<Vec2>& outline, const DistanceField& field, double hit_m, double range_m) {
+  VehicleState q = from;
+  q.phi = phi;
+  double s = 0.0;
+  for (int it = 0; it < 400 && s <= range_m; ++it) {
+    const double c = std::cos(q.theta), sn = std::sin(q.theta);
+    double d = std::numeric_limits<double>::infinity();
+    for (const Vec2& b : outline) d = std::min(d, field.at(Vec2(q.x + c * b.x() - sn * b.y(), q.y + sn * b.x() + c * b.y())));
+    if (d < hit_m) return s;
+    // A body point moves at most ~2x F's travel on a car-sized footprint (|omega| x its distance to the
+    // ICR against F's): half the free distance is a step that cannot pass through an obstacle.
+    const double ds = std::max(0.5 * (d - 0.5 * hit_m), 0.02);
+    q = model.step(q, direction >= 0 ? 1.0 : -1.0, 0.0, ds);
+    s += ds;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
 MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::unique_ptr<Localiser> localiser,
                              const MissionRunnerOptions& options, const Clock& clock, PlannerCallback planner)
     : model_(std::move(model)),
@@ -111,6 +141,7 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
     s->intensities.reserve(4096);
   }
   near_map_.resize(static_cast<std::size_t>(kNearCapacity));  // the creep's scan points: fixed capacity
+  outline_ = footprintOutline(model_->params().footprint, 0.2);
   near_vehicle_.resize(static_cast<std::size_t>(kNearCapacity));
   want_distribution_.store(opt_.publish_distribution);
 }
@@ -352,7 +383,10 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     tel_.rear_clear_m = blind_.rearClearance(pose, now);
     avoided.v = blind_.limitReverse(avoided.v, tel_.rear_clear_m);
     if (static_map_ && avoided.v < 0.0) {
-      const double rs = blind_.rearStaticClearance(pose, *static_map_);
+      const double hit = blind_.options().static_hit_m, range = blind_.options().static_range_m;
+      const double rs = std::min({blind_.rearStaticClearance(pose, *static_map_),
+                                  sweptStaticClearance(*model_, est, est.phi, -1, outline_, *static_map_, hit, range),
+                                  sweptStaticClearance(*model_, est, avoided.phi, -1, outline_, *static_map_, hit, range)});
       avoided.v = blind_.limitReverse(avoided.v, rs, blind_.options().static_stop_distance);
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, rs);
     }

@@ -181,6 +181,18 @@ struct TickTelemetry {
   double tick_cpu_us = 0.0;               // CPU time of the calling thread in this tick (load-independent)
 };
 
+// Points on the edges of a body-frame polygon, at most spacing_m apart (every vertex included).
+std::vector<Vec2> footprintOutline(const std::vector<Vec2>& polygon, double spacing_m);
+
+// Free travel (m of F) from `from` at constant steering phi in `direction` (+1 forward, -1 reverse) before
+// a point of `outline` (body frame) comes within hit_m of an obstacle of `field`; +inf beyond range_m.
+// Sphere tracing along the model's exact arc. The runner caps reverse speed with it at the measured and
+// the commanded steering: BlindZoneGuard::rearStaticClearance's rays look straight back, and a turning
+// car's rear corner swings sideways (aggressive seed 15: reversing out of a parking slot at 0.21 m/s
+// with the wheels turned, its rear corner met the next parked car). No allocation.
+double sweptStaticClearance(const VehicleModel& model, const VehicleState& from, double phi, int direction,
+                            const std::vector<Vec2>& outline, const DistanceField& field, double hit_m, double range_m);
+
 class MissionRunner {
  public:
   MissionRunner(std::shared_ptr<const VehicleModel> model, std::unique_ptr<Localiser> localiser,
@@ -277,6 +289,7 @@ class MissionRunner {
   LaserScan unmapped_scan_;           // the scan without the returns the static map explains (tracker input)
   LaserScan aux_scan_, unmapped_aux_;  // the second laser's latest scan (observeAuxScan) and its unmapped returns
   bool aux_pending_ = false;          // aux_scan_ not used by a tick yet
+  std::vector<Vec2> outline_;         // body-frame points on the footprint's edges <= 0.2 m apart (reverse sweep)
   std::vector<Vec2> near_map_;        // returns of the last scan near the car, map frame (creep), capacity fixed
   std::vector<Vec2> near_vehicle_;    // the same in the current R frame, recomputed per tick
   int near_count_ = 0;

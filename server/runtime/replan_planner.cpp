@@ -29,7 +29,8 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   const std::vector<Pose2> keep_clear{Pose2{request.start.x, request.start.y, request.start.theta}, request.goal};
   const auto attempt = [&](const std::shared_ptr<const DistanceField>& field, const PlannerOptions& po, double margin) {
     PlanResult r = Planner(model, field, po).plan(request);
-    out.attempts.push_back({margin, po.safety_margin_m, !po.allow_reverse, r.status, r.message, margin < 0.0});
+    out.attempts.push_back({margin, po.safety_margin_m, !po.allow_reverse, r.status, r.message, margin < 0.0,
+                            po.reverse_cost_factor});
     return r;
   };
   // An attempt, and when its start is invalid (the car within its safety margin of something), the same
@@ -51,6 +52,7 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
     field = std::make_shared<const DistanceField>(buildDistanceField(grid));
     PlannerOptions wide = options;  // a way round a crowd is often a loop round a row (see forward_search_iterations)
     wide.search_iterations = std::max(options.search_iterations, kCrowdSearchIterations);
+    wide.reverse_cost_factor = std::max(wide.reverse_cost_factor, policy.people_reverse_factor);
     // With reversing allowed first (the planner's own choice, e.g. back into the aisle the car came
     // from) unless the reverse gate holds or it reverses farther than max_reverse_m; then forward only.
     out.people_margin_m = full;
@@ -136,6 +138,21 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   PlanResult f;  // the forward-only search above found none: do not repeat it
   f.status = PlanStatus::kNoPath;
   if (!tried_forward) f = attempt(field, fo, out.people_margin_m);
+  if (f.status != PlanStatus::kExact && remembered_tracks > 0 && policy.people_reverse_factor > fo.reverse_cost_factor) {
+    // No forward plan: the way that backs out least (reverse priced people_reverse_factor per metre), kept
+    // when it reverses at most max_reverse_m (the gate then lets it reverse into space seen free only).
+    PlannerOptions so = fo;
+    so.allow_reverse = true;
+    so.reverse_cost_factor = policy.people_reverse_factor;
+    PlanResult s = attempt(field, so, out.people_margin_m);
+    const double sr = s.status == PlanStatus::kExact ? reverseLength(s.trajectory) : 0.0;
+    if (s.status == PlanStatus::kExact && sr <= policy.max_reverse_m) {
+      out.result = std::move(s);
+      out.reverse_m = sr;
+      out.short_reverse = true;
+      return out;
+    }
+  }
   if (f.status == PlanStatus::kExact) {
     out.result = std::move(f);
     out.forward_only = true;

@@ -12,7 +12,8 @@
 //     max_reverse_m is planned again forward-only; when there is no forward plan the reversing one
 //     is kept only if nobody is remembered around the car (remembered_tracks == 0, the blind-zone
 //     guard, whose static rear check still caps the reverse speed), else the replan fails with
-//     "rejected" (the car holds its place, the monitor asks again after its cooldown).
+//     "rejected" (the car holds its place, the monitor asks again after its cooldown) unless a search with
+//     reverse priced people_reverse_factor per metre finds a plan that reverses at most max_reverse_m.
 //     With forward_first, forward-only plans are searched first (below).
 //     (students001 seed 6: a 54.8 m all-reverse replan through the crowd, 18 rear contacts;
 //     exec_static seed 1: stuck facing a parked row through 50 rejected replans without the
@@ -59,6 +60,16 @@ struct ReplanPolicy {
   double crowd_radius_m = 1.2;
   double max_length_m = 0.0;
   bool crowd_fallback = false;
+  // Reverse priced this much per metre (PlannerOptions::reverse_cost_factor; forward 1) where people are
+  // round a car whose laser looks forward only: so that it backs out a few metres and then drives forward
+  // rather than reversing the whole way. Used (<= the planner's factor: off)
+  //   * by the crowd detour's search (aggressive seed 9: the detour at the start arrived from the west
+  //     and reversed its last 9.7 m onto the goal through the goal area's crowd, blind);
+  //   * as the reverse policy's last resort: an exact plan reverses farther than max_reverse_m, there is
+  //     no forward one, and people are remembered round the car; the plan found with this factor is
+  //     kept when it reverses at most max_reverse_m (aggressive seed 1: 28 of 33 replans rejected, 35-38 m
+  //     all-reverse plans, while the car stood 60 s with its nose at a parked car's corner).
+  double people_reverse_factor = 8.0;
 };
 
 struct ReplanAttempt {
@@ -68,6 +79,7 @@ struct ReplanAttempt {
   PlanStatus status = PlanStatus::kNoPath;
   std::string message;
   bool stored_only = false;         // planned on the stored map alone (no recent-scan obstacles; forward_first)
+  double reverse_cost_factor = 1.3; // PlannerOptions::reverse_cost_factor of the attempt
 };
 
 struct ReplanOutcome {
@@ -78,6 +90,7 @@ struct ReplanOutcome {
   bool rejected_reverse = false;   // an exact plan existed but reversed too far among remembered people
   bool stored_only = false;        // result is the forward_first plan on the stored map alone
   bool crowd_detour = false;       // planned round policy.crowd
+  bool short_reverse = false;      // result is the people_reverse_factor plan (backs out at most max_reverse_m)
   std::vector<ReplanAttempt> attempts;  // in order
 };
 

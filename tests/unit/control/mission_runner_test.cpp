@@ -485,6 +485,48 @@ TEST(MissionRunner, ASecondLaserBehindStopsTheReverseBeforeAPedestrianTheFrontOn
   EXPECT_LT(std::fabs(v), 0.05);
 }
 
+TEST(MissionRunner, TheReverseSweepFollowsTheArcWhereTheRearRaysLookStraightBack) {
+  // A parked car's corner 0.15 m out from the left side of the rear overhang (footprint x -0.35..1.55,
+  // |y| <= 0.6): straight back it is never in the way, reversing with the wheels turned left the rear
+  // swings left into it (the rear axle counter-steers).
+  Rig rig;
+  OccupancyGrid g;
+  g.geometry.origin = Vec2(-10.0, -10.0);
+  g.geometry.resolution = 0.05;
+  g.geometry.width = g.geometry.height = 400;
+  g.cells.assign(g.geometry.cells(), OccupancyGrid::kFree);
+  for (int r = 0; r < g.geometry.height; ++r)
+    for (int c = 0; c < g.geometry.width; ++c) {
+      const Vec2 p = g.geometry.cellCentre(c, r);
+      if (p.x() >= -3.0 && p.x() <= -0.5 && p.y() >= 0.75 && p.y() <= 2.5) g.cells[g.geometry.index(c, r)] = OccupancyGrid::kOccupied;
+    }
+  const DistanceField f = buildDistanceField(g);
+  const std::vector<Vec2> outline = footprintOutline(rig.m->params().footprint, 0.2);
+  ASSERT_GE(outline.size(), 4u);
+  for (std::size_t i = 1; i < outline.size(); ++i) EXPECT_LE((outline[i] - outline[i - 1]).norm(), 0.2 + 1e-9);
+  const VehicleState car{0.0, 0.0, 0.0, 0.0, 0.0};
+  const FootprintBox box = FootprintBox::of(rig.m->params().footprint);
+  BlindZoneGuard guard(BlindZoneOptions{}, box.x_min, box.half_width);
+  EXPECT_EQ(guard.rearStaticClearance(car.pose(), f), BlindZoneGuard::kFree);  // the rays pass beside it
+  const double hit = guard.options().static_hit_m;
+  EXPECT_TRUE(std::isinf(sweptStaticClearance(*rig.m, car, 0.0, -1, outline, f, hit, 4.0)));
+  EXPECT_TRUE(std::isinf(sweptStaticClearance(*rig.m, car, -0.35, -1, outline, f, hit, 4.0)));  // swings right
+  const double left = sweptStaticClearance(*rig.m, car, 0.35, -1, outline, f, hit, 4.0);
+  EXPECT_GT(left, 0.05);
+  EXPECT_LT(left, 1.5);
+  // Where it stops, the outline is within hit_m of the obstacle; a little before, clear of it.
+  const auto gap = [&](double s) {
+    const VehicleState q = rig.m->step(VehicleState{0.0, 0.0, 0.0, 0.35, 0.0}, -1.0, 0.0, s);
+    double d = 1e9;
+    for (const Vec2& b : outline) d = std::min(d, f.at(q.pose() * b));
+    return d;
+  };
+  EXPECT_LT(gap(left), hit + 0.03);
+  EXPECT_GT(gap(std::max(0.0, left - 0.1)), hit);
+  // Forward the same arc moves the rear away.
+  EXPECT_TRUE(std::isinf(sweptStaticClearance(*rig.m, car, 0.35, 1, outline, f, hit, 4.0)));
+}
+
 TEST(MissionRunner, NoHeapAllocationInTheTickAfterStartUp) {
   Rig rig;
   rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.1), 0.0, 0.0, 0.0);

@@ -75,8 +75,14 @@ TEST(ReplanPlanner, LongReverseIsRejectedWhenPeopleAreRememberedKeptWhenNobodyIs
   EXPECT_TRUE(rejected.rejected_reverse);
   EXPECT_TRUE(rejected.result.trajectory.samples.empty());
   EXPECT_NE(rejected.result.message.find("rejected: reverses"), std::string::npos) << rejected.result.message;
-  EXPECT_TRUE(rejected.attempts.back().forward_only);
-  EXPECT_NE(rejected.attempts.back().status, PlanStatus::kExact);
+  // The forward-only search failed (the lane's end), then the one with reverse priced people_reverse_factor
+  // still reverses the ~20 m: the goal is only that way.
+  ASSERT_GE(rejected.attempts.size(), 2u);
+  const ReplanAttempt& fwd = rejected.attempts[rejected.attempts.size() - 2];
+  EXPECT_TRUE(fwd.forward_only);
+  EXPECT_NE(fwd.status, PlanStatus::kExact);
+  EXPECT_DOUBLE_EQ(rejected.attempts.back().reverse_cost_factor, policy.people_reverse_factor);
+  EXPECT_FALSE(rejected.short_reverse);
   // A limit above the reverse length keeps it among people too.
   policy.max_reverse_m = 1000.0;
   EXPECT_EQ(planReplan(model, stored, field, {}, req, options(), policy, 2).result.status, PlanStatus::kExact);
@@ -99,6 +105,42 @@ TEST(ReplanPlanner, AForwardAlternativeReplacesALongReverse) {
   EXPECT_TRUE(out.forward_only);
   EXPECT_FALSE(out.rejected_reverse);
   EXPECT_DOUBLE_EQ(reverseLength(out.result.trajectory), 0.0);
+}
+
+TEST(ReplanPlanner, WithTheNoseAtAWallAmongPeopleTheCarBacksOutAFewMetresInsteadOfReversingAllTheWay) {
+  // Open ground, a wall across the field 1.1 m beyond the front bumper, the goal 20 m behind the car
+  // facing the same way. The plan of least cost reverses the 20 m straight back; there is no forward plan
+  // (the wall); with people remembered that plan used to be rejected, and the car stood. Now the search
+  // with reverse priced people_reverse_factor per metre: back out a few metres, then forward loops.
+  const auto model = test::cycab();
+  OccupancyGrid stored = grid(60.0, 40.0, 0.1, OccupancyGrid::kFree);
+  const double front = FootprintBox::of(model->params().footprint).x_max;  // R to the front bumper
+  setBox(stored, 40.0 + front + 1.1, 0.0, 60.0, 40.0, OccupancyGrid::kOccupied);
+  const DistanceField field = buildDistanceField(stored);
+  PlanRequest req;
+  req.start = VehicleState{40.0, 20.0, 0.0, 0.0, 0.0};
+  req.goal = Pose2{20.0, 20.0, 0.0};
+  ReplanPolicy policy;
+  policy.max_reverse_m = 10.0;
+  const ReplanOutcome out = planReplan(model, stored, field, {}, req, options(), policy, 3);
+  ASSERT_EQ(out.result.status, PlanStatus::kExact) << out.result.message;
+  EXPECT_TRUE(out.short_reverse);
+  EXPECT_FALSE(out.rejected_reverse);
+  EXPECT_FALSE(out.forward_only);
+  const double back = reverseLength(out.result.trajectory);
+  EXPECT_GT(back, 0.0);
+  EXPECT_LE(back, policy.max_reverse_m);
+  EXPECT_DOUBLE_EQ(out.attempts.back().reverse_cost_factor, policy.people_reverse_factor);
+  // The same with the last resort off (factor at the planner's): rejected, as before.
+  policy.people_reverse_factor = 1.0;
+  const ReplanOutcome off = planReplan(model, stored, field, {}, req, options(), policy, 3);
+  EXPECT_EQ(off.result.status, PlanStatus::kNoPath);
+  EXPECT_TRUE(off.rejected_reverse);
+  // Nobody remembered: the straight reverse is kept (the gate and the static rear check cap it).
+  const ReplanOutcome alone = planReplan(model, stored, field, {}, req, options(), ReplanPolicy{}, 0);
+  ASSERT_EQ(alone.result.status, PlanStatus::kExact);
+  EXPECT_FALSE(alone.short_reverse);
+  EXPECT_GT(alone.reverse_m, 10.0);
 }
 
 TEST(ReplanPlanner, ForwardFirstPlansForwardWhileTheReverseGateHolds) {
