@@ -59,7 +59,7 @@ std::string readAll(const std::string& path) {
 }
 
 // crowd_detour: true | false | {enabled, min_pedestrians, corridor_half_width_m, skip_m, look_ahead_m,
-// max_age_s, persist_s, cooldown_s, disc_radius_m, max_extra_m, memory_s} (crowd_detour.hpp).
+// max_age_s, persist_s, cooldown_s, disc_radius_m, max_extra_m, memory_s, max_reverse_m} (crowd_detour.hpp).
 CrowdDetourOptions crowdDetourFrom(const YamlView& driver, CrowdDetourOptions o) {
   if (driver.node()["crowd_detour"].IsScalar()) {
     o.enabled = driver.boolean("crowd_detour", o.enabled);
@@ -67,7 +67,7 @@ CrowdDetourOptions crowdDetourFrom(const YamlView& driver, CrowdDetourOptions o)
   }
   const YamlView c = driver.child("crowd_detour");
   c.rejectUnknown({"enabled", "min_pedestrians", "corridor_half_width_m", "skip_m", "look_ahead_m", "max_age_s",
-                   "persist_s", "cooldown_s", "disc_radius_m", "max_extra_m", "memory_s"});
+                   "persist_s", "cooldown_s", "disc_radius_m", "max_extra_m", "memory_s", "max_reverse_m"});
   o.enabled = c.boolean("enabled", o.enabled);
   o.min_pedestrians = c.integer("min_pedestrians", o.min_pedestrians, 1, CrowdSnapshot::kCapacity);
   o.corridor_half_width_m = c.number("corridor_half_width_m", o.corridor_half_width_m, 0.1, 20.0);
@@ -80,6 +80,7 @@ CrowdDetourOptions crowdDetourFrom(const YamlView& driver, CrowdDetourOptions o)
   o.disc_radius_m = c.number("disc_radius_m", o.disc_radius_m, 0.1, 10.0);
   o.max_extra_m = c.number("max_extra_m", o.max_extra_m, 0.0, 10000.0);
   o.memory_s = c.number("memory_s", o.memory_s, 0.0, 3600.0);
+  o.max_reverse_m = c.number("max_reverse_m", o.max_reverse_m, 0.0, 1000.0);
   return o;
 }
 

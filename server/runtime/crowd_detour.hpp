@@ -13,8 +13,8 @@
 // look_ahead_m of arc ahead of the nominal point. When the count stays >= min_pedestrians for persist_s
 // it fires once (ReplanReason::kCrowdAhead) and then stays quiet for cooldown_s. The detour is planned
 // by planReplan (replan_planner.hpp) on the current obstacle map with a disc of disc_radius_m round
-// every remembered pedestrian (fillCrowd): the planner's own choice with at most the policy's
-// max_reverse_m of reversing unless the reverse gate holds (someone remembered out of view near the car),
+// every remembered pedestrian (fillCrowd): the planner's own choice (reverse priced high) with at most
+// max_reverse_m (3 m) of reversing unless the reverse gate holds (someone remembered out of view near the car),
 // else forward only; taken only when it is at most max_extra_m longer than the rest of the current plan; otherwise the
 // car keeps its plan.
 // Once a detour is taken, its crowd is remembered for memory_s: every later replan (the car blocked,
@@ -42,6 +42,11 @@ struct CrowdDetourOptions {
   double disc_radius_m = 1.2;         // m, obstacle disc round each pedestrian for the detour plan
   double max_extra_m = 60.0;          // m, a detour longer than the rest of the plan by more is refused
   double memory_s = 60.0;             // s a taken detour's crowd stays in the later replans (0 = not kept)
+  // m, the most a detour (and a replan round a remembered crowd) may reverse (at most the replan policy's
+  // max_reverse_m); a longer one is planned forward only. A detour planned at the start covers the rest of
+  // the route: arriving from the other side it ended by reversing its last ~9 m onto the goal through the
+  // goal area's people, unseen (aggressive seeds 11, 15, 20: 6 of 12 at-fault contacts at 0.47-0.97 m/s).
+  double max_reverse_m = 3.0;
 };
 
 // The pedestrians handed to the detour planner (positions, map frame).

@@ -54,13 +54,14 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
     wide.search_iterations = std::max(options.search_iterations, kCrowdSearchIterations);
     wide.reverse_cost_factor = std::max(wide.reverse_cost_factor, policy.people_reverse_factor);
     // With reversing allowed first (the planner's own choice, e.g. back into the aisle the car came
-    // from) unless the reverse gate holds or it reverses farther than max_reverse_m; then forward only.
+    // from) unless the reverse gate holds or it reverses farther than crowd_max_reverse_m; then forward only.
     out.people_margin_m = full;
     bool done = false;
     if (options.allow_reverse && !policy.forward_first) {
       PlanResult r = attemptFromHere(field, wide, full);
       if (r.status == PlanStatus::kExact) out.reverse_m = reverseLength(r.trajectory);
-      if (r.status == PlanStatus::kCancelled || (r.status == PlanStatus::kExact && out.reverse_m <= policy.max_reverse_m)) {
+      const double bound = std::min(policy.max_reverse_m, policy.crowd_max_reverse_m);
+      if (r.status == PlanStatus::kCancelled || (r.status == PlanStatus::kExact && out.reverse_m <= bound)) {
         out.result = std::move(r);
         done = true;
       }
@@ -176,6 +177,7 @@ ReplanPolicy replanPolicyFor(const MissionRunner* runner, const ReplanRequest& r
     policy.crowd_radius_m = crowd.disc_radius_m;
     policy.max_length_m = request.remaining_m + crowd.max_extra_m;
     policy.crowd_fallback = request.reason != ReplanReason::kCrowdAhead;
+    policy.crowd_max_reverse_m = crowd.max_reverse_m;
   }
   policy.people_margin_m = people_margin_m;
   policy.max_reverse_m = max_reverse_m;

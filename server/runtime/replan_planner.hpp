@@ -52,7 +52,7 @@ struct ReplanPolicy {
   long forward_search_iterations = 0;
   // Crowd detour (crowd_detour.hpp, a kCrowdAhead request): a disc of crowd_radius_m round each of these
   // pedestrians joins the obstacles, the plan is searched with reversing (kept when it reverses at most
-  // max_reverse_m and forward_first is false), else forward only, with the people margin once and no
+  // crowd_max_reverse_m and max_reverse_m and forward_first is false), else forward only, with the people margin once and no
   // fallback, and refused when longer than max_length_m (0 = no bound): the car then keeps its plan.
   // crowd_fallback (any other reason, the crowd of a detour taken before): when there is no plan round
   // the crowd (or only a longer one than max_length_m), the ordinary people-margin sequence follows.
@@ -60,6 +60,7 @@ struct ReplanPolicy {
   double crowd_radius_m = 1.2;
   double max_length_m = 0.0;
   bool crowd_fallback = false;
+  double crowd_max_reverse_m = 3.0;  // m, CrowdDetourOptions::max_reverse_m (capped by max_reverse_m)
   // Reverse priced this much per metre (PlannerOptions::reverse_cost_factor; forward 1) where people are
   // round a car whose laser looks forward only: so that it backs out a few metres and then drives forward
   // rather than reversing the whole way. Used (<= the planner's factor: off)

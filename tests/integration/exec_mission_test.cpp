@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -99,24 +100,27 @@ TEST(ExecMission, AGroupWalkingHeadOnAcrossTheLaneIsGoneRoundAndStaysGoneRound) 
 
 // A crowd_detour value out of range is named, and nothing runs.
 TEST(ExecMission, ACrowdDetourKeyOutOfRangeIsNamed) {
-  const std::string file = "config/scenarios/tmp_crowd_detour_key_test.yaml";
-  {
-    std::ifstream in("config/scenarios/exec_short_mission.yaml");
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string y = text.str();
-    const std::size_t at = y.find("    type: autonomous");
-    ASSERT_NE(at, std::string::npos);
-    y.insert(at, "    crowd_detour: {min_pedestrians: 0}\n");
-    std::ofstream(file) << y;
-  }
   registerMappingDriver();
   registerAutonomousDriver();
-  RunOptions opt;
-  const auto m = runScenarioFile(file, opt);
-  std::filesystem::remove(file);
-  ASSERT_FALSE(m.ok());
-  EXPECT_NE(m.error().toString().find("crowd_detour.min_pedestrians"), std::string::npos) << m.error().toString();
+  const std::string file = "config/scenarios/tmp_crowd_detour_key_test.yaml";
+  for (const auto& [value, key] : {std::pair{"min_pedestrians: 0", "crowd_detour.min_pedestrians"},
+                                   std::pair{"max_reverse_m: -1", "crowd_detour.max_reverse_m"}}) {
+    {
+      std::ifstream in("config/scenarios/exec_short_mission.yaml");
+      std::stringstream text;
+      text << in.rdbuf();
+      std::string y = text.str();
+      const std::size_t at = y.find("    type: autonomous");
+      ASSERT_NE(at, std::string::npos);
+      y.insert(at, std::string("    crowd_detour: {") + value + "}\n");
+      std::ofstream(file) << y;
+    }
+    RunOptions opt;
+    const auto m = runScenarioFile(file, opt);
+    std::filesystem::remove(file);
+    ASSERT_FALSE(m.ok()) << value;
+    EXPECT_NE(m.error().toString().find(key), std::string::npos) << m.error().toString();
+  }
 }
 
 // The van + pallet in lane 1 are not in the map: the car is blocked, replans and gets through.

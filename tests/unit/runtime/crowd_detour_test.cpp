@@ -220,18 +220,29 @@ TEST(CrowdDetour, AReversingDetourIsTakenWithinMaxReverseUnlessTheReverseGateHol
   ReplanPolicy policy;
   policy.crowd = {Vec2(2.0, 14.0)};
   policy.max_reverse_m = 40.0;
+  policy.crowd_max_reverse_m = 40.0;
   const ReplanOutcome back = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 0);
   ASSERT_EQ(back.result.status, PlanStatus::kExact) << back.result.message;
   EXPECT_TRUE(back.crowd_detour);
   EXPECT_FALSE(back.forward_only);
   EXPECT_GT(back.reverse_m, 10.0);
   EXPECT_NEAR(reverseLength(back.result.trajectory), back.reverse_m, 1e-9);
-  // Farther than max_reverse_m, or the reverse gate holds: forward only, and there is no forward way.
+  // Farther than max_reverse_m, or than the detour's own bound (CrowdDetourOptions::max_reverse_m, 3 m by
+  // default), or the reverse gate holds: forward only, and there is no forward way.
   policy.max_reverse_m = 10.0;
   const ReplanOutcome bounded = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 0);
   EXPECT_NE(bounded.result.status, PlanStatus::kExact);
   EXPECT_FALSE(bounded.crowd_detour);
   EXPECT_TRUE(bounded.attempts.back().forward_only);
+  policy.max_reverse_m = 40.0;
+  policy.crowd_max_reverse_m = CrowdDetourOptions{}.max_reverse_m;
+  const ReplanOutcome crowd_bound = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 0);
+  EXPECT_NE(crowd_bound.result.status, PlanStatus::kExact);
+  EXPECT_FALSE(crowd_bound.crowd_detour);
+  EXPECT_TRUE(crowd_bound.attempts.back().forward_only);
+  // The detour's search prices reverse at people_reverse_factor.
+  EXPECT_DOUBLE_EQ(crowd_bound.attempts.front().reverse_cost_factor, policy.people_reverse_factor);
+  policy.crowd_max_reverse_m = 40.0;
   policy.max_reverse_m = 40.0;
   policy.forward_first = true;
   const ReplanOutcome gated = planReplan(model, w.stored, w.field, {}, w.req, plannerOptions(), policy, 3);
@@ -252,6 +263,7 @@ TEST(CrowdDetour, ThePolicyCarriesTheRequestsCrowdAndLengthBound) {
   EXPECT_EQ(p.crowd[1], Vec2(3, 4));
   EXPECT_DOUBLE_EQ(p.max_length_m, 40.0 + CrowdDetourOptions{}.max_extra_m);
   EXPECT_DOUBLE_EQ(p.crowd_radius_m, CrowdDetourOptions{}.disc_radius_m);
+  EXPECT_DOUBLE_EQ(p.crowd_max_reverse_m, CrowdDetourOptions{}.max_reverse_m);
   EXPECT_FALSE(p.crowd_fallback);
   // Another reason with a crowd (a taken detour's, remembered by the runner): round it first within the
   // same bound, the ordinary sequence when there is no way round or only a longer one.
