@@ -48,7 +48,7 @@ bool PedestrianGovernor::conflict(double u, double sign, const BlindZoneGuard& m
       const double x_rel = q.x() - sign * travel;
       if (sides && std::fabs(q.y()) <= half_width_ + rho && x_rel >= rear_x_ - rho && x_rel <= front_x_ + rho) {
         const double speed = t <= opt_.lag_s ? u : std::max(0.0, u - opt_.decel * tb);
-        if (sideClosing(x_rel, q.y(), speed, sign, turns) > opt_.side_closing_max) {
+        if (sideClosing(x_rel, rho, q.y(), speed, sign, turns) > opt_.side_closing_max) {
           hit = true;
           continue;
         }
@@ -68,14 +68,19 @@ bool PedestrianGovernor::conflict(double u, double sign, const BlindZoneGuard& m
   return any;
 }
 
-// Lateral speed (m/s) of the car's side nearest to (x_rel, y_rel) (R frame) towards that side, for the
-// front-wheel speed `speed` in direction `sign`: the larger of the two turns.
-double PedestrianGovernor::sideClosing(double x_rel, double y_rel, double speed, double sign,
+// Lateral speed (m/s) towards the pedestrian of the car's side nearest to him, for the front-wheel speed
+// `speed` in direction `sign`: the fastest point of that side within the reach of his disc (centre x_rel,
+// y_rel in the R frame, radius rho; the side's lateral speed is linear in x, so one of the two ends of the
+// stretch x_rel +- rho on the footprint), the larger of the two turns. (Session 13: it was the point level
+// with the disc's centre; a pedestrian beside the front wheels of a car turning towards him reads ~0 there,
+// near the ICR, while the front corner within his reach swings at 0.15 m/s: aggressive seed 3.)
+double PedestrianGovernor::sideClosing(double x_rel, double rho, double y_rel, double speed, double sign,
                                        const GovernorTurn (&turns)[2]) const {
-  const double xs = std::clamp(x_rel, rear_x_, front_x_);
+  const double ends[2] = {std::clamp(x_rel - rho, rear_x_, front_x_), std::clamp(x_rel + rho, rear_x_, front_x_)};
   const double side = y_rel >= 0.0 ? 1.0 : -1.0;
   double worst = 0.0;
-  for (const GovernorTurn& tr : turns) worst = std::max(worst, side * sign * speed * tr.kappa * (xs - tr.icr_x));
+  for (const GovernorTurn& tr : turns)
+    for (const double xs : ends) worst = std::max(worst, side * sign * speed * tr.kappa * (xs - tr.icr_x));
   return worst;
 }
 

@@ -28,8 +28,9 @@
 // (aggressive / students001: side contacts at x -0.33..1.23 m, 0.05-0.15 m/s, steering 0.09-0.35 rad,
 // car 0.17-0.7 m/s). With the turn given (GovernorTurn: yaw rate per metre of front-wheel travel and the
 // ICR's x), a pedestrian whose disc reaches a side band (|y| <= half width + the disc, x within the
-// footprint +- the disc) at t conflicts when the side's lateral velocity there towards him,
-// u(t) kappa (x_side - icr_x), exceeds side_closing_max (u(t): the speed after the dead time and braking).
+// footprint +- the disc) at t conflicts when the side's lateral velocity towards him,
+// u(t) kappa (x_side - icr_x), exceeds side_closing_max at some x_side of the footprint within the disc's
+// reach (x within the disc's centre +- its radius; session 13) (u(t): the speed after the dead time and braking).
 // Every sighting up to side_max_age_s old counts for the sides (session 8; it was the 2 s prediction
 // horizon, and a pedestrian standing beside the stopped car out of view was forgotten before it set off).
 // By construction a car that obeys the cap is at rest when a pedestrian whose motion stays within the
@@ -103,7 +104,7 @@ class PedestrianGovernor {
  private:
   bool conflict(double u, double sign, const BlindZoneGuard& memory, const Pose2& vehicle_from_map, double now,
                 const GovernorTurn (&turns)[2], int* count, int* first = nullptr) const;
-  double sideClosing(double x_rel, double y_rel, double speed, double sign, const GovernorTurn (&turns)[2]) const;
+  double sideClosing(double x_rel, double rho, double y_rel, double speed, double sign, const GovernorTurn (&turns)[2]) const;
   PedestrianGovernorOptions opt_;
   double front_x_, rear_x_, half_width_;
 };

@@ -149,5 +149,27 @@ TEST(PedestrianGovernor, ATurningCarsSideThatSwingsTowardsAPedestrianBesideItIsC
   EXPECT_FALSE(g.limit(1.0, s.guard, car, later).limited) << "straight: an old sighting beside the car does not limit";
 }
 
+TEST(PedestrianGovernor, ThePartOfTheSideWithinAPedestriansReachCountsNotOnlyThePointLevelWithHim) {
+  // A pedestrian standing 0.35 m beside the left side level with the ICR (R frame (0.6, 0.95); the
+  // symmetric bi-steered car turns about x = L/2 = 0.6): the side there does not move sideways, but the
+  // front corner within his reach swings towards him when the car turns left (aggressive seed 3,
+  // t = 140 s: contact at the front-left corner, closing 0.15 m/s; the former rule read 0 at his x).
+  Walker s(Vec2(1.6, 0.95), Vec2::Zero());
+  ASSERT_EQ(s.guard.remembered(), 1);
+  const PedestrianGovernor g(PedestrianGovernorOptions{}, kFront, kRear, kHalf);
+  const Pose2 car{1.0, 0.0, 0.0};
+  const GovernorTurn left{1.0 / std::hypot(0.6, 1.64), 0.6};
+  EXPECT_FALSE(g.limit(1.0, s.guard, car, 1.0).limited);  // straight: the sides do not move
+  const GovernorResult r = g.limit(1.0, s.guard, car, 1.0, left, GovernorTurn{});
+  ASSERT_TRUE(r.limited);
+  // Within his reach (radius + margin = 0.4 m, growing with the prediction time) the side's fastest point
+  // is at least 0.4 m ahead of the ICR: the car is slowed to well under 1 m/s (0.31 m/s here).
+  EXPECT_LT(r.v, 0.5);
+  EXPECT_GE(r.v, 0.0);
+  // Beyond the footprint's front he does not reach the side at all: far ahead of the ICR stays free.
+  Walker far(Vec2(1.6, 2.5), Vec2::Zero());
+  EXPECT_FALSE(g.limit(1.0, far.guard, car, 1.0, left, GovernorTurn{}).limited);
+}
+
 }  // namespace
 }  // namespace bisnav
