@@ -73,16 +73,25 @@ std::vector<Vec2> footprintOutline(const std::vector<Vec2>& polygon, double spac
 double sweptStaticClearance(const VehicleModel& model, const VehicleState& from, double phi, int direction,
                             const std::vector<Vec2>& outline, const DistanceField& field, double hit_m, double range_m) {
   VehicleState q = from;
-  q.phi = phi;
+  const double phi_max = model.params().limits.phi_max;
+  q.phi = std::clamp(phi, -phi_max, phi_max);
+  // Speed of the fastest outline point per unit of F's speed (rotation about the ICR; 1 when straight).
+  double reach = 1.0;
+  if (std::fabs(q.phi) > 1e-6) {
+    const Vec2 icr = model.icr(q.phi);
+    const double rf = (Vec2(model.wheelbase(), 0.0) - icr).norm();
+    if (rf > 1e-9)
+      for (const Vec2& b : outline) reach = std::max(reach, (b - icr).norm() / rf);
+  }
   double s = 0.0;
   for (int it = 0; it < 400 && s <= range_m; ++it) {
     const double c = std::cos(q.theta), sn = std::sin(q.theta);
     double d = std::numeric_limits<double>::infinity();
     for (const Vec2& b : outline) d = std::min(d, field.at(Vec2(q.x + c * b.x() - sn * b.y(), q.y + sn * b.x() + c * b.y())));
     if (d < hit_m) return s;
-    // A body point moves at most ~2x F's travel on a car-sized footprint (|omega| x its distance to the
-    // ICR against F's): half the free distance is a step that cannot pass through an obstacle.
-    const double ds = std::max(0.5 * (d - 0.5 * hit_m), 0.02);
+    // No outline point moves more than reach x F's travel: a step of the free distance / reach cannot
+    // pass through an obstacle (sphere tracing).
+    const double ds = std::max((d - 0.5 * hit_m) / reach, 0.02);
     q = model.step(q, direction >= 0 ? 1.0 : -1.0, 0.0, ds);
     s += ds;
   }

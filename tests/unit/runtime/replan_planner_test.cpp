@@ -31,6 +31,18 @@ std::vector<ScanAt> personAhead(const Pose2& car, float range) {
 
 PlannerOptions options() { return test::replanTestOptions(); }
 
+// Open ground w x h m (0.1 m cells), every cell with x >= wall_x occupied; the car at `start`, the goal
+// at `goal`, both heading +x.
+test::PlanningWorld openGround(double w, double h, const Vec2& start, const Vec2& goal, double wall_x = 1e9) {
+  test::PlanningWorld world;
+  world.stored = grid(w, h, 0.1, OccupancyGrid::kFree);
+  if (wall_x < w) setBox(world.stored, wall_x, 0.0, w, h, OccupancyGrid::kOccupied);
+  world.field = buildDistanceField(world.stored);
+  world.req.start = VehicleState{start.x(), start.y(), 0.0, 0.0, 0.0};
+  world.req.goal = Pose2{goal.x(), goal.y(), 0.0};
+  return world;
+}
+
 TEST(ReplanPlanner, StartInsideThePeopleMarginFallsBackToHalfThenNone) {
   const auto model = test::cycab();
   OccupancyGrid stored = grid(40.0, 16.0, 0.1, OccupancyGrid::kFree);
@@ -92,14 +104,10 @@ TEST(ReplanPlanner, AForwardAlternativeReplacesALongReverse) {
   // Open ground, goal 20 m behind the car facing the same way: the plan of least cost reverses
   // 20 m; with the limit the forward-only plan (a loop) is taken instead, even among people.
   const auto model = test::cycab();
-  OccupancyGrid stored = grid(60.0, 30.0, 0.1, OccupancyGrid::kFree);
-  const DistanceField field = buildDistanceField(stored);
-  PlanRequest req;
-  req.start = VehicleState{40.0, 15.0, 0.0, 0.0, 0.0};
-  req.goal = Pose2{20.0, 15.0, 0.0};
+  const test::PlanningWorld w = openGround(60.0, 30.0, Vec2(40.0, 15.0), Vec2(20.0, 15.0));
   ReplanPolicy policy;
   policy.max_reverse_m = 2.0;
-  const ReplanOutcome out = planReplan(model, stored, field, {}, req, options(), policy, 3);
+  const ReplanOutcome out = planReplan(model, w.stored, w.field, {}, w.req, options(), policy, 3);
   ASSERT_EQ(out.result.status, PlanStatus::kExact) << out.result.message;
   EXPECT_GT(out.reverse_m, policy.max_reverse_m);  // the search's plan of least cost reverses straight back
   EXPECT_TRUE(out.forward_only);
@@ -113,16 +121,11 @@ TEST(ReplanPlanner, WithTheNoseAtAWallAmongPeopleTheCarBacksOutAFewMetresInstead
   // (the wall); with people remembered that plan used to be rejected, and the car stood. Now the search
   // with reverse priced people_reverse_factor per metre: back out a few metres, then forward loops.
   const auto model = test::cycab();
-  OccupancyGrid stored = grid(60.0, 40.0, 0.1, OccupancyGrid::kFree);
   const double front = FootprintBox::of(model->params().footprint).x_max;  // R to the front bumper
-  setBox(stored, 40.0 + front + 1.1, 0.0, 60.0, 40.0, OccupancyGrid::kOccupied);
-  const DistanceField field = buildDistanceField(stored);
-  PlanRequest req;
-  req.start = VehicleState{40.0, 20.0, 0.0, 0.0, 0.0};
-  req.goal = Pose2{20.0, 20.0, 0.0};
+  const test::PlanningWorld w = openGround(60.0, 40.0, Vec2(40.0, 20.0), Vec2(20.0, 20.0), 40.0 + front + 1.1);
   ReplanPolicy policy;
   policy.max_reverse_m = 10.0;
-  const ReplanOutcome out = planReplan(model, stored, field, {}, req, options(), policy, 3);
+  const ReplanOutcome out = planReplan(model, w.stored, w.field, {}, w.req, options(), policy, 3);
   ASSERT_EQ(out.result.status, PlanStatus::kExact) << out.result.message;
   EXPECT_TRUE(out.short_reverse);
   EXPECT_FALSE(out.rejected_reverse);
@@ -133,11 +136,11 @@ TEST(ReplanPlanner, WithTheNoseAtAWallAmongPeopleTheCarBacksOutAFewMetresInstead
   EXPECT_DOUBLE_EQ(out.attempts.back().reverse_cost_factor, policy.people_reverse_factor);
   // The same with the last resort off (factor at the planner's): rejected, as before.
   policy.people_reverse_factor = 1.0;
-  const ReplanOutcome off = planReplan(model, stored, field, {}, req, options(), policy, 3);
+  const ReplanOutcome off = planReplan(model, w.stored, w.field, {}, w.req, options(), policy, 3);
   EXPECT_EQ(off.result.status, PlanStatus::kNoPath);
   EXPECT_TRUE(off.rejected_reverse);
   // Nobody remembered: the straight reverse is kept (the gate and the static rear check cap it).
-  const ReplanOutcome alone = planReplan(model, stored, field, {}, req, options(), ReplanPolicy{}, 0);
+  const ReplanOutcome alone = planReplan(model, w.stored, w.field, {}, w.req, options(), ReplanPolicy{}, 0);
   ASSERT_EQ(alone.result.status, PlanStatus::kExact);
   EXPECT_FALSE(alone.short_reverse);
   EXPECT_GT(alone.reverse_m, 10.0);
