@@ -140,12 +140,23 @@ void SocialForceCrowd::step(double /*t*/, double dt, const World& world, const C
     Vec2 v = a.p.velocity + acc[i] * dt;
     const double vmax = 1.3 * a.v0;
     if (v.norm() > vmax) v *= vmax / v.norm();
-    const Vec2 next = a.p.position + v * dt;
+    Vec2 next = a.p.position + v * dt;
     if (world.segmentBlocked(a.p.position, next) || world.insideObstacle(next)) {
       ++refused_;
       a.p.velocity = Vec2::Zero();
       newGoal(a, world, &car);
       continue;
+    }
+    // The car's body (header): a step deeper into it is not taken; the agent stands, and its patience
+    // below sends it elsewhere if the car stays in its way. Stepping out of it is always allowed (the car
+    // may have moved onto the agent).
+    if (car.footprint.size() >= 3) {
+      const double d_next = polygonCircleDistance(car.footprint, next, a.p.radius);
+      if (d_next < 0.0 && d_next < polygonCircleDistance(car.footprint, a.p.position, a.p.radius)) {
+        ++car_refused_;
+        v = Vec2::Zero();
+        next = a.p.position;
+      }
     }
     a.p.position = next;
     a.p.velocity = v;

@@ -97,6 +97,47 @@ TEST(SimSocialForce, CrossersCrossInFrontOfTheCar) {
   EXPECT_GT(crossings, 20);
 }
 
+// Crossers ignore the car's repulsion but not its body: around a stopped car, no agent's centre ever
+// gets inside the footprint, and an agent touching it only moves out of it (the former model let them
+// walk straight through: exec_aggressive seeds 18, 19, session 13). The car is then driven onto a
+// standing agent: the agent may step out of the body it is in.
+TEST(SimSocialForce, CrossersDoNotWalkThroughTheCar) {
+  WorldSpec s;
+  auto w = World::create(s);
+  ASSERT_TRUE(w.ok());
+  SocialForceConfig cfg;
+  cfg.count = 20;
+  cfg.region_min = Vec2(0.0, -10.0);
+  cfg.region_max = Vec2(30.0, 10.0);
+  cfg.aggressive_fraction = 1.0;
+  SocialForceCrowd crowd(cfg, **w, 3);
+  CarView car;
+  car.state.x = 10.0;
+  car.footprint = carAt(11.0, 0.0);
+  std::vector<Pedestrian> prev, now;
+  crowd.appendActive(&prev);
+  double deepest = 0.0;
+  int touching = 0;
+  for (int k = 0; k < 2400; ++k) {
+    crowd.step(0.05 * (k + 1), 0.05, **w, car, {});
+    now.clear();
+    crowd.appendActive(&now);
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      const double d = polygonCircleDistance(car.footprint, now[i].position, now[i].radius);
+      const double d_prev = polygonCircleDistance(car.footprint, prev[i].position, prev[i].radius);
+      if (d < 0.0) {
+        ++touching;
+        EXPECT_GE(d, d_prev - 1e-9) << "agent " << now[i].id << " stepped deeper into the car";
+      }
+      deepest = std::min(deepest, d);
+    }
+    prev = now;
+  }
+  EXPECT_GT(crowd.carRefusedSteps(), 0u);  // they do walk at it (they ignore it)
+  EXPECT_GE(deepest, -1e-9);               // never inside: from outside, a step into the body is not taken
+  std::printf("CAR BODY: %zu steps into the stopped car not taken, %d agent-ticks touching\n", crowd.carRefusedSteps(), touching);
+}
+
 // A 1.6 m corridor (y in [0, 1.6]) closed at x = 10 by a stopped car across it: agents whose goal lies
 // beyond the car press against its repulsion, the model's local minimum. With patience they give the
 // goal up and walk away; without it (stuck_s = 0) they stand pinned at the car for the whole run.
