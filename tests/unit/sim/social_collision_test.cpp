@@ -66,10 +66,17 @@ TEST(SimSocialForce, NoPedestrianPassesThroughAWall) {
   EXPECT_GT(moved / cfg.count, 60.0);  // they really walk (>= 0.5 m/s on average)
 }
 
-TEST(SimSocialForce, CrossersCrossInFrontOfTheCar) {
+// 20 crossers (every agent aggressive) in an open 30 m x 20 m region round a car standing at x 10..12,
+// y -0.6..0.6: visit(car, prev, now) after each of `steps` 50 ms steps; returns the steps the car's
+// body refused.
+template <class Visit>
+std::size_t crossersRoundAStoppedCar(int steps, Visit visit) {
   WorldSpec s;
   auto w = World::create(s);
-  ASSERT_TRUE(w.ok());
+  if (!w.ok()) {
+    ADD_FAILURE() << "empty world not created";
+    return 0;
+  }
   SocialForceConfig cfg;
   cfg.count = 20;
   cfg.region_min = Vec2(0.0, -10.0);
@@ -79,63 +86,52 @@ TEST(SimSocialForce, CrossersCrossInFrontOfTheCar) {
   CarView car;
   car.state.x = 10.0;
   car.footprint = carAt(11.0, 0.0);
-  int crossings = 0;
   std::vector<Pedestrian> prev, now;
   crowd.appendActive(&prev);
-  for (int k = 0; k < 1200; ++k) {
+  for (int k = 0; k < steps; ++k) {
     crowd.step(0.05 * (k + 1), 0.05, **w, car, {});
     now.clear();
     crowd.appendActive(&now);
+    visit(car, prev, now);
+    prev = now;
+  }
+  return crowd.carRefusedSteps();
+}
+
+TEST(SimSocialForce, CrossersCrossInFrontOfTheCar) {
+  int crossings = 0;
+  crossersRoundAStoppedCar(1200, [&](const CarView&, const std::vector<Pedestrian>& prev, const std::vector<Pedestrian>& now) {
     for (std::size_t i = 0; i < now.size(); ++i) {
       // Crossing the car's heading line (y = 0) ahead of the car (x > 12).
       if ((prev[i].position.y() < 0) != (now[i].position.y() < 0) && now[i].position.x() > 12.0 &&
           now[i].position.x() < 20.0)
         ++crossings;
     }
-    prev = now;
-  }
+  });
   EXPECT_GT(crossings, 20);
 }
 
-// Crossers ignore the car's repulsion but not its body: around a stopped car, no agent's centre ever
-// gets inside the footprint, and an agent touching it only moves out of it (the former model let them
-// walk straight through: exec_aggressive seeds 18, 19, session 13). The car is then driven onto a
-// standing agent: the agent may step out of the body it is in.
+// Crossers ignore the car's repulsion but not its body: round a stopped car for 2 minutes, no agent's
+// disc ever enters the footprint, and none ever steps deeper into it (the former model let them walk
+// straight through: exec_aggressive seeds 18, 19, session 13).
 TEST(SimSocialForce, CrossersDoNotWalkThroughTheCar) {
-  WorldSpec s;
-  auto w = World::create(s);
-  ASSERT_TRUE(w.ok());
-  SocialForceConfig cfg;
-  cfg.count = 20;
-  cfg.region_min = Vec2(0.0, -10.0);
-  cfg.region_max = Vec2(30.0, 10.0);
-  cfg.aggressive_fraction = 1.0;
-  SocialForceCrowd crowd(cfg, **w, 3);
-  CarView car;
-  car.state.x = 10.0;
-  car.footprint = carAt(11.0, 0.0);
-  std::vector<Pedestrian> prev, now;
-  crowd.appendActive(&prev);
   double deepest = 0.0;
   int touching = 0;
-  for (int k = 0; k < 2400; ++k) {
-    crowd.step(0.05 * (k + 1), 0.05, **w, car, {});
-    now.clear();
-    crowd.appendActive(&now);
-    for (std::size_t i = 0; i < now.size(); ++i) {
-      const double d = polygonCircleDistance(car.footprint, now[i].position, now[i].radius);
-      const double d_prev = polygonCircleDistance(car.footprint, prev[i].position, prev[i].radius);
-      if (d < 0.0) {
-        ++touching;
-        EXPECT_GE(d, d_prev - 1e-9) << "agent " << now[i].id << " stepped deeper into the car";
-      }
-      deepest = std::min(deepest, d);
-    }
-    prev = now;
-  }
-  EXPECT_GT(crowd.carRefusedSteps(), 0u);  // they do walk at it (they ignore it)
-  EXPECT_GE(deepest, -1e-9);               // never inside: from outside, a step into the body is not taken
-  std::printf("CAR BODY: %zu steps into the stopped car not taken, %d agent-ticks touching\n", crowd.carRefusedSteps(), touching);
+  const std::size_t refused = crossersRoundAStoppedCar(
+      2400, [&](const CarView& car, const std::vector<Pedestrian>& prev, const std::vector<Pedestrian>& now) {
+        for (std::size_t i = 0; i < now.size(); ++i) {
+          const double d = polygonCircleDistance(car.footprint, now[i].position, now[i].radius);
+          const double d_prev = polygonCircleDistance(car.footprint, prev[i].position, prev[i].radius);
+          if (d < 0.0) {
+            ++touching;
+            EXPECT_GE(d, d_prev - 1e-9) << "agent " << now[i].id << " stepped deeper into the car";
+          }
+          deepest = std::min(deepest, d);
+        }
+      });
+  EXPECT_GT(refused, 0u);        // they do walk at it (they ignore it)
+  EXPECT_GE(deepest, -1e-9);     // never inside: from outside, a step into the body is not taken
+  std::printf("CAR BODY: %zu steps into the stopped car not taken, %d agent-ticks touching\n", refused, touching);
 }
 
 // A 1.6 m corridor (y in [0, 1.6]) closed at x = 10 by a stopped car across it: agents whose goal lies
