@@ -150,8 +150,8 @@ MissionRunner::MissionRunner(std::shared_ptr<const VehicleModel> model, std::uni
     s->intensities.reserve(4096);
   }
   near_map_.resize(static_cast<std::size_t>(kNearCapacity));  // the creep's scan points: fixed capacity
-  outline_ = footprintOutline(model_->params().footprint, 0.2);
   near_vehicle_.resize(static_cast<std::size_t>(kNearCapacity));
+  outline_ = footprintOutline(model_->params().footprint, 0.2);
   want_distribution_.store(opt_.publish_distribution);
 }
 

@@ -80,7 +80,7 @@ struct ReplanAttempt {
   PlanStatus status = PlanStatus::kNoPath;
   std::string message;
   bool stored_only = false;         // planned on the stored map alone (no recent-scan obstacles; forward_first)
-  double reverse_cost_factor = 1.3; // PlannerOptions::reverse_cost_factor of the attempt
+  double reverse_cost_factor = PlannerOptions{}.reverse_cost_factor;  // of the attempt
 };
 
 struct ReplanOutcome {
