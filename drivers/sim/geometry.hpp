@@ -85,6 +85,20 @@ inline bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly) {
   return inside;
 }
 
+// The point of a closed polygon's boundary nearest to p.
+inline Vec2 nearestOnPolygon(const Vec2& p, const std::vector<Vec2>& poly) {
+  Vec2 best = poly.front();
+  double d = kNoHit;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vec2 q = closestOnSegment(p, poly[j], poly[i]);
+    if ((q - p).norm() < d) {
+      d = (q - p).norm();
+      best = q;
+    }
+  }
+  return best;
+}
+
 // Signed distance from p to a closed polygon's boundary: negative inside.
 inline double pointPolygonSignedDistance(const Vec2& p, const std::vector<Vec2>& poly) {
   double d = kNoHit;

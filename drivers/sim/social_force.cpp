@@ -118,16 +118,8 @@ void SocialForceCrowd::step(double /*t*/, double dt, const World& world, const C
     }
     // The car (ignored by aggressive agents).
     if (!a.aggressive && car.footprint.size() >= 3) {
-      double best = kNoHit;
-      Vec2 nearest = Vec2::Zero();
-      for (std::size_t k = 0, l = car.footprint.size() - 1; k < car.footprint.size(); l = k++) {
-        const Vec2 q = closestOnSegment(a.p.position, car.footprint[l], car.footprint[k]);
-        const double dq = (q - a.p.position).norm();
-        if (dq < best) {
-          best = dq;
-          nearest = q;
-        }
-      }
+      const Vec2 nearest = nearestOnPolygon(a.p.position, car.footprint);
+      const double best = (nearest - a.p.position).norm();
       if (best < range && best > 1e-9) {
         const Vec2 d = (a.p.position - nearest) / best;
         f += cfg_.a_car * std::exp((a.p.radius - best) / cfg_.b_car) * d;
@@ -147,15 +139,28 @@ void SocialForceCrowd::step(double /*t*/, double dt, const World& world, const C
       newGoal(a, world, &car);
       continue;
     }
-    // The car's body (header): a step deeper into it is not taken; the agent stands, and its patience
-    // below sends it elsewhere if the car stays in its way. Stepping out of it is always allowed (the car
-    // may have moved onto the agent).
+    // The car's body (header): a step deeper into it is not taken as it is. The agent slides along the
+    // body (the step's component into the car's nearest edge is dropped), as a person brushing past a
+    // parked car does; if that step too goes deeper (a corner), the agent stands and its patience below
+    // sends it elsewhere if the car stays in its way. Stepping out of it is always allowed (the car may
+    // have moved onto the agent).
     if (car.footprint.size() >= 3) {
-      const double d_next = polygonCircleDistance(car.footprint, next, a.p.radius);
-      if (d_next < 0.0 && d_next < polygonCircleDistance(car.footprint, a.p.position, a.p.radius)) {
+      const double d_now = polygonCircleDistance(car.footprint, a.p.position, a.p.radius);
+      if (polygonCircleDistance(car.footprint, next, a.p.radius) < std::min(0.0, d_now)) {
         ++car_refused_;
-        v = Vec2::Zero();
-        next = a.p.position;
+        const Vec2 to_edge = nearestOnPolygon(a.p.position, car.footprint) - a.p.position;
+        const Vec2 into = pointInPolygon(a.p.position, car.footprint) ? Vec2(-to_edge) : to_edge;
+        const double n = into.norm();
+        const Vec2 slide = n > 1e-9 ? Vec2(v - std::max(0.0, v.dot(into / n)) * (into / n)) : Vec2::Zero();
+        const Vec2 slid = a.p.position + slide * dt;
+        if (polygonCircleDistance(car.footprint, slid, a.p.radius) < std::min(0.0, d_now)) {
+          v = Vec2::Zero();
+          next = a.p.position;
+        } else {
+          ++car_slid_;
+          v = slide;
+          next = slid;
+        }
       }
     }
     a.p.position = next;

@@ -9,8 +9,10 @@
 // cross_trigger metres when they pick a goal; after a crossing the next goal is an ordinary one.
 // Hard constraint: a step whose straight move would cross or enter a static obstacle is refused
 // (the agent stops and re-targets), so no agent ever passes through a wall. Nor through the car (session
-// 13): a step that would take an agent's disc deeper into the car's footprint is not taken (the agent
-// stands; aggressive agents ignore the car's repulsion, not its body). Before, crossers walked through
+// 13): a step that would take an agent's disc deeper into the car's footprint is not taken as it is;
+// the agent slides along the body (the step's component into the nearest edge dropped; session 14), or
+// stands at a corner where that too goes deeper (aggressive agents ignore the car's repulsion, not its
+// body). Standing at every touch kept crossers pressed to the stopped car's bumper for 5-10 s. Before, crossers walked through
 // the stopped car and came out beside or behind it, unseen by its front laser (exec_aggressive seeds 18,
 // 19: the two at-fault contacts left, each with a crosser who had walked through the car 10 s before).
 // Patience: an agent held below stuck_speed for stuck_s while its goal is still ahead (pressed by the
@@ -57,6 +59,7 @@ class SocialForceCrowd final : public PedestrianSource {
   std::size_t refusedMoves() const { return refused_; }  // moves stopped by the wall constraint
   std::size_t giveUps() const { return give_ups_; }       // goals given up by a held agent (patience)
   std::size_t carRefusedSteps() const { return car_refused_; }  // steps not taken into the car's body
+  std::size_t carSlidSteps() const { return car_slid_; }  // of those, taken along the body instead
 
  private:
   struct Agent {
@@ -76,6 +79,7 @@ class SocialForceCrowd final : public PedestrianSource {
   std::size_t refused_ = 0;
   std::size_t give_ups_ = 0;
   std::size_t car_refused_ = 0;
+  std::size_t car_slid_ = 0;
 };
 
 }  // namespace bisnav::sim

@@ -68,14 +68,18 @@ TEST(SimSocialForce, NoPedestrianPassesThroughAWall) {
 
 // 20 crossers (every agent aggressive) in an open 30 m x 20 m region round a car standing at x 10..12,
 // y -0.6..0.6: visit(car, prev, now) after each of `steps` 50 ms steps; returns the steps the car's
-// body refused.
+// body refused, and how many of those were taken along the body instead.
+struct BodySteps {
+  std::size_t refused = 0;
+  std::size_t slid = 0;
+};
 template <class Visit>
-std::size_t crossersRoundAStoppedCar(int steps, Visit visit) {
+BodySteps crossersRoundAStoppedCar(int steps, Visit visit) {
   WorldSpec s;
   auto w = World::create(s);
   if (!w.ok()) {
     ADD_FAILURE() << "empty world not created";
-    return 0;
+    return {};
   }
   SocialForceConfig cfg;
   cfg.count = 20;
@@ -95,7 +99,7 @@ std::size_t crossersRoundAStoppedCar(int steps, Visit visit) {
     visit(car, prev, now);
     prev = now;
   }
-  return crowd.carRefusedSteps();
+  return {crowd.carRefusedSteps(), crowd.carSlidSteps()};
 }
 
 TEST(SimSocialForce, CrossersCrossInFrontOfTheCar) {
@@ -128,10 +132,34 @@ TEST(SimSocialForce, CrossersDoNotWalkThroughTheCar) {
           }
           deepest = std::min(deepest, d);
         }
-      });
+      }).refused;
   EXPECT_GT(refused, 0u);        // they do walk at it (they ignore it)
   EXPECT_GE(deepest, -1e-9);     // never inside: from outside, a step into the body is not taken
   std::printf("CAR BODY: %zu steps into the stopped car not taken, %d agent-ticks touching\n", refused, touching);
+}
+
+// A crosser whose way runs into the stopped car goes round it: most steps the body refuses are taken
+// along it instead, and agents touching the body keep walking (session 14; before, every such step was
+// refused and crossers stood pressed to the bumper until their patience ran out, 5-10 s in
+// exec_aggressive, blocking the car's way).
+TEST(SimSocialForce, CrossersSlideAlongTheCarsBody) {
+  int at_body = 0, walking_at_body = 0;
+  const BodySteps steps = crossersRoundAStoppedCar(
+      2400, [&](const CarView& car, const std::vector<Pedestrian>& prev, const std::vector<Pedestrian>& now) {
+        for (std::size_t i = 0; i < now.size(); ++i) {
+          if (polygonCircleDistance(car.footprint, prev[i].position, prev[i].radius) > 0.05 ||
+              polygonCircleDistance(car.footprint, now[i].position, now[i].radius) > 0.05)
+            continue;
+          ++at_body;
+          if ((now[i].position - prev[i].position).norm() > 0.3 * 0.05) ++walking_at_body;
+        }
+      });
+  ASSERT_GT(steps.refused, 0u);
+  EXPECT_GT(steps.slid, steps.refused / 2);
+  EXPECT_GT(at_body, 0);
+  EXPECT_GT(walking_at_body, at_body / 2);  // >= 0.3 m/s along the body
+  std::printf("CAR BODY: %zu of %zu refused steps slid; %d of %d agent-ticks at the body walking\n", steps.slid,
+              steps.refused, walking_at_body, at_body);
 }
 
 // A 1.6 m corridor (y in [0, 1.6]) closed at x = 10 by a stopped car across it: agents whose goal lies
