@@ -57,7 +57,7 @@ class KeepClear {
 void markDiscs(OccupancyGrid& grid, const std::vector<Vec2>& centres, double radius, const FootprintBox& footprint,
                const std::vector<Pose2>& keep_clear, double clear_grow_m) {
   const GridGeometry& g = grid.geometry;
-  const KeepClear keptClear(footprint, keep_clear, clear_grow_m);
+  const KeepClear keptClear(footprint, keep_clear, clear_grow_m + g.resolution);
   const int m = static_cast<int>(std::ceil(radius / g.resolution)) + 1;
   for (const Vec2& p : centres) {
     const int c0 = g.col(p.x()), r0 = g.row(p.y());
@@ -96,7 +96,7 @@ OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector
     }
   }
   // The keep-clear boxes: a cell centre inside any of them is never marked (seen or grown).
-  const KeepClear keptClear(footprint, keep_clear, o.clear_grow_m);
+  const KeepClear keptClear(footprint, keep_clear, o.clear_grow_m + g.resolution);
   std::vector<std::pair<int, int>> live;
   for (int r = 0; r < g.height; ++r) {
     for (int c = 0; c < g.width; ++c) {

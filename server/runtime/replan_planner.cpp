@@ -33,11 +33,14 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
                             po.reverse_cost_factor});
     return r;
   };
-  // An attempt, and when its start is invalid (the car within its safety margin of something), the same
-  // without the safety margin: the car must be able to leave where it stands.
+  // An attempt, and when its start or goal is invalid (the car within its safety margin of something
+  // there), the same without the safety margin: the car must be able to leave where it stands, and
+  // someone standing by the goal now (the cells kept clear end one cell beyond the footprint) must not
+  // make the goal unreachable; the avoidance deals with whoever is still there on arrival.
   const auto attemptFromHere = [&](const std::shared_ptr<const DistanceField>& f, const PlannerOptions& po, double margin) {
     PlanResult r = attempt(f, po, margin);
-    if (r.status != PlanStatus::kInvalidStart || po.safety_margin_m <= 0.0) return r;
+    if ((r.status != PlanStatus::kInvalidStart && r.status != PlanStatus::kInvalidGoal) || po.safety_margin_m <= 0.0)
+      return r;
     PlannerOptions no_margin = po;
     no_margin.safety_margin_m = 0.0;
     return attempt(f, no_margin, margin);
@@ -139,9 +142,11 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   PlanResult f;  // the forward-only search above found none: do not repeat it
   f.status = PlanStatus::kNoPath;
   if (!tried_forward) f = attempt(field, fo, out.people_margin_m);
-  if (f.status != PlanStatus::kExact && remembered_tracks > 0 && policy.people_reverse_factor > fo.reverse_cost_factor) {
+  if (f.status != PlanStatus::kExact && policy.people_reverse_factor > fo.reverse_cost_factor) {
     // No forward plan: the way that backs out least (reverse priced people_reverse_factor per metre), kept
     // when it reverses at most max_reverse_m (the gate then lets it reverse into space seen free only).
+    // Whoever is remembered: nobody remembered now is not nobody behind a car that reverses blind for a
+    // minute (aggressive seed 12, session 14: a 52.9 m reverse kept, a pedestrian walked in behind).
     PlannerOptions so = fo;
     so.allow_reverse = true;
     so.reverse_cost_factor = policy.people_reverse_factor;

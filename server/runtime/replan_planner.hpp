@@ -66,9 +66,9 @@ struct ReplanPolicy {
   // rather than reversing the whole way. Used (<= the planner's factor: off)
   //   * by the crowd detour's search (aggressive seed 9: the detour at the start arrived from the west
   //     and reversed its last 9.7 m onto the goal through the goal area's crowd, blind);
-  //   * as the reverse policy's last resort: an exact plan reverses farther than max_reverse_m, there is
-  //     no forward one, and people are remembered round the car; the plan found with this factor is
-  //     kept when it reverses at most max_reverse_m (aggressive seed 1: 28 of 33 replans rejected, 35-38 m
+  //   * as the reverse policy's last resort: an exact plan reverses farther than max_reverse_m and there
+  //     is no forward one (whether or not people are remembered round the car, session 14); the plan
+  //     found with this factor is kept when it reverses at most max_reverse_m (aggressive seed 1: 28 of 33 replans rejected, 35-38 m
   //     all-reverse plans, while the car stood 60 s with its nose at a parked car's corner).
   double people_reverse_factor = 8.0;
 };

@@ -43,6 +43,26 @@ test::PlanningWorld openGround(double w, double h, const Vec2& start, const Vec2
   return world;
 }
 
+TEST(ReplanPlanner, ACrowdDetourLeavesFromBesideSomeoneTouchingTheCar) {
+  // Open ground, the goal 25 m ahead; a remembered pedestrian 0.3 m beside the car's left side, his
+  // 1.2 m crowd disc over the whole footprint band. The cells kept clear round the start must reach
+  // beyond what the planner's footprint check reads there (its boundary discs and the distance field's
+  // bilinear neighbours, one cell out), or the start is 'in collision' at any safety margin (session 14:
+  // exec_aggressive, 77 of 113 crowd detours failed INVALID_START / INVALID_GOAL at -0.03..-0.05 m).
+  const auto model = test::cycab();
+  const double half_width = FootprintBox::of(model->params().footprint).half_width;
+  const test::PlanningWorld w = openGround(60.0, 30.0, Vec2(10.05, 15.05), Vec2(35.05, 15.05));
+  ReplanPolicy policy;
+  policy.crowd = {Vec2(10.55, 15.05 + half_width + 0.3 + 0.25)};
+  const ReplanOutcome out = planReplan(model, w.stored, w.field, {}, w.req, options(), policy, 1);
+  ASSERT_EQ(out.result.status, PlanStatus::kExact) << out.result.message;
+  EXPECT_TRUE(out.crowd_detour);
+  // The same person on the goal: the goal stays valid too.
+  policy.crowd = {Vec2(35.55, 15.05 + half_width + 0.3 + 0.25)};
+  const ReplanOutcome at_goal = planReplan(model, w.stored, w.field, {}, w.req, options(), policy, 1);
+  ASSERT_EQ(at_goal.result.status, PlanStatus::kExact) << at_goal.result.message;
+}
+
 TEST(ReplanPlanner, StartInsideThePeopleMarginFallsBackToHalfThenNone) {
   const auto model = test::cycab();
   OccupancyGrid stored = grid(40.0, 16.0, 0.1, OccupancyGrid::kFree);
@@ -139,11 +159,20 @@ TEST(ReplanPlanner, WithTheNoseAtAWallAmongPeopleTheCarBacksOutAFewMetresInstead
   const ReplanOutcome off = planReplan(model, w.stored, w.field, {}, w.req, options(), policy, 3);
   EXPECT_EQ(off.result.status, PlanStatus::kNoPath);
   EXPECT_TRUE(off.rejected_reverse);
-  // Nobody remembered: the straight reverse is kept (the gate and the static rear check cap it).
+  // Nobody remembered: the same short back-out. Reversing blind farther than max_reverse_m is the last
+  // resort whoever is remembered (session 14, exec_aggressive seed 12: with nobody remembered a 52.9 m
+  // reverse plan was kept, and 5 s into it, at 0.73 m/s, the car backed into a pedestrian who had walked
+  // in behind it). Only with the last resort off is the straight reverse kept.
   const ReplanOutcome alone = planReplan(model, w.stored, w.field, {}, w.req, options(), ReplanPolicy{}, 0);
   ASSERT_EQ(alone.result.status, PlanStatus::kExact);
-  EXPECT_FALSE(alone.short_reverse);
-  EXPECT_GT(alone.reverse_m, 10.0);
+  EXPECT_TRUE(alone.short_reverse);
+  EXPECT_LE(alone.reverse_m, ReplanPolicy{}.max_reverse_m);
+  ReplanPolicy no_resort;
+  no_resort.people_reverse_factor = 1.0;
+  const ReplanOutcome straight = planReplan(model, w.stored, w.field, {}, w.req, options(), no_resort, 0);
+  ASSERT_EQ(straight.result.status, PlanStatus::kExact);
+  EXPECT_FALSE(straight.short_reverse);
+  EXPECT_GT(straight.reverse_m, 10.0);
 }
 
 TEST(ReplanPlanner, ForwardFirstPlansForwardWhileTheReverseGateHolds) {
