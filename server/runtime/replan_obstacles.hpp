@@ -3,9 +3,12 @@
 // scenario runner's autonomous driver through replan_planner.hpp): the stored obstacle grid plus
 // what the laser sees now. A cell is marked occupied when beam end points of at least `min_hits` of
 // the recent scans fall into it (one scan's spurious return does not block a lane), except inside
-// the car's footprint (grown by `clear_grow_m`) at each keep-clear pose: at the start (a pedestrian
-// touching the car must not make the start invalid) and at the goal (a pedestrian standing there now
-// must not make the goal invalid; the avoidance deals with whoever is still there on arrival). Stored
+// the car's footprint (grown by `clear_grow_m` plus one grid cell: the planner's footprint check reads
+// the distance field's bilinear neighbours, one cell beyond its boundary discs; grown by clear_grow_m
+// alone, anyone within a cell of it made the pose 'in collision' at -0.05 m, session 14) at each
+// keep-clear pose: at the start (a pedestrian touching the car must not make the start invalid) and at
+// the goal (a pedestrian standing there now must not make the goal invalid; the avoidance deals with
+// whoever is still there on arrival). Stored
 // obstacles inside those boxes are kept. (A 1.6 m disc around R, the former rule, left the front
 // bumper's neighbourhood blocked - the bumper is 2.1 m ahead of R: 'start in collision' in most crowd
 // replans; a box grown by margin + 0.4 m erased the unmapped car the car was blocked by 1 m ahead and
@@ -53,7 +56,7 @@ class RecentScans {
 struct RecentObstacleOptions {
   int min_hits = 2;            // scans that must see a cell
   double max_range_m = 15.0;   // beams beyond are ignored (sparse, noisy)
-  double clear_grow_m = 0.1;   // growth of the footprint box kept clear at each keep-clear pose
+  double clear_grow_m = 0.1;   // growth of the footprint box kept clear at each keep-clear pose (plus one cell)
   double live_margin_m = 0.0;  // growth of the unexplained (live) cells; 0 = none
   double explained_m = 0.25;   // a seen cell this close to a stored obstacle is the stored obstacle
 };

@@ -52,11 +52,11 @@ TEST(ReplanObstacles, NothingIsAddedInTheFootprintAtStartAndGoalNorBeyondTheRang
   const OccupancyGrid g = freeGrid();
   const GridGeometry& geo = g.geometry;
   const Pose2 car{2.05, 5.05, 0.0};
-  // A pedestrian touching the front bumper (1.6 m ahead of R: inside the box grown by 0.1 m; the
-  // former 1.6 m disc around R would have kept it).
+  // A pedestrian touching the front bumper (1.6 m ahead of R: inside the box grown by 0.1 m and a cell;
+  // the former 1.6 m disc around R would have kept it).
   const std::vector<ScanAt> near{{beam(1.6f), car}, {beam(1.6f), car}};
   for (auto c : withRecentObstacles(g, near, kBox, {car}).cells) EXPECT_EQ(c, OccupancyGrid::kFree);
-  // 0.2 m beyond the grown box it is an obstacle.
+  // 0.15 m beyond the grown box (0.35 m beyond the bumper) it is an obstacle.
   const std::vector<ScanAt> ahead{{beam(1.9f), car}, {beam(1.9f), car}};
   EXPECT_EQ(withRecentObstacles(g, ahead, kBox, {car}).cells[geo.index(geo.col(2.05 + 1.9), geo.row(5.05))], OccupancyGrid::kOccupied);
   // Someone standing where the car is to stop (the goal) does not block the goal's footprint.

@@ -48,7 +48,7 @@ TEST(ReplanPlanner, ACrowdDetourLeavesFromBesideSomeoneTouchingTheCar) {
   // 1.2 m crowd disc over the whole footprint band. The cells kept clear round the start must reach
   // beyond what the planner's footprint check reads there (its boundary discs and the distance field's
   // bilinear neighbours, one cell out), or the start is 'in collision' at any safety margin (session 14:
-  // exec_aggressive, 77 of 113 crowd detours failed INVALID_START / INVALID_GOAL at -0.03..-0.05 m).
+  // exec_aggressive, 113 of 173 crowd detours over 20 seeds failed INVALID_START / INVALID_GOAL at -0.03..-0.05 m).
   const auto model = test::cycab();
   const double half_width = FootprintBox::of(model->params().footprint).half_width;
   const test::PlanningWorld w = openGround(60.0, 30.0, Vec2(10.05, 15.05), Vec2(35.05, 15.05));
