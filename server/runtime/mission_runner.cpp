@@ -393,9 +393,12 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     avoided.v = blind_.limitReverse(avoided.v, tel_.rear_clear_m);
     if (static_map_ && avoided.v < 0.0) {
       const double hit = blind_.options().static_hit_m, range = blind_.options().static_range_m;
-      const double rs = std::min({blind_.rearStaticClearance(pose, *static_map_),
-                                  sweptStaticClearance(*model_, est, est.phi, -1, outline_, *static_map_, hit, range),
-                                  sweptStaticClearance(*model_, est, avoided.phi, -1, outline_, *static_map_, hit, range)});
+      // Along the arcs of the measured and of the commanded steering (one sweep when they agree).
+      const double swept = sweptStaticClearance(*model_, est, est.phi, -1, outline_, *static_map_, hit, range);
+      const double rs = std::min({blind_.rearStaticClearance(pose, *static_map_), swept,
+                                  std::fabs(avoided.phi - est.phi) < 1e-9
+                                      ? swept
+                                      : sweptStaticClearance(*model_, est, avoided.phi, -1, outline_, *static_map_, hit, range)});
       avoided.v = blind_.limitReverse(avoided.v, rs, blind_.options().static_stop_distance);
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, rs);
     }

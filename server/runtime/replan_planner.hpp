@@ -26,6 +26,7 @@
 
 #include "navigation/kinematics/vehicle_model.hpp"
 #include "navigation/planning/planner.hpp"
+#include "server/runtime/crowd_detour.hpp"
 #include "server/runtime/replan_obstacles.hpp"
 
 namespace bisnav {
@@ -57,10 +58,10 @@ struct ReplanPolicy {
   // crowd_fallback (any other reason, the crowd of a detour taken before): when there is no plan round
   // the crowd (or only a longer one than max_length_m), the ordinary people-margin sequence follows.
   std::vector<Vec2> crowd;
-  double crowd_radius_m = 1.2;
+  double crowd_radius_m = CrowdDetourOptions{}.disc_radius_m;
   double max_length_m = 0.0;
   bool crowd_fallback = false;
-  double crowd_max_reverse_m = 3.0;  // m, CrowdDetourOptions::max_reverse_m (capped by max_reverse_m)
+  double crowd_max_reverse_m = CrowdDetourOptions{}.max_reverse_m;  // m (capped by max_reverse_m)
   // Reverse priced this much per metre (PlannerOptions::reverse_cost_factor; forward 1) where people are
   // round a car whose laser looks forward only: so that it backs out a few metres and then drives forward
   // rather than reversing the whole way. Used (<= the planner's factor: off)
