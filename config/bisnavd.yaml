@@ -45,6 +45,6 @@ bisnavd:
       end_timeout_s: 2
       cooldown_s: 3
       people_margin_m: 1.0           # replans keep obstacles the stored map does not explain (people) this far (docs/bisnavd.md)
-      max_reverse_m: 10              # a replan reversing farther (front laser only) is planned again forward-only (docs/bisnavd.md)
+      max_reverse_m: 10              # a replan reversing farther (front laser only): forward-only or a short back-out, else refused (docs/bisnavd.md)
   log:
     level: info

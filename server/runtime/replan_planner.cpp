@@ -162,13 +162,16 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   if (f.status == PlanStatus::kExact) {
     out.result = std::move(f);
     out.forward_only = true;
-  } else if (remembered_tracks > 0) {
+  } else {
+    // Whoever is remembered (session 14): nobody remembered now is not nobody behind the car for the
+    // minutes a long blind reverse takes (zara01 seed 7 with the walk-in replay: a 64 m reverse kept, three
+    // contacts with people who walked in behind it). The car holds; the monitor asks again.
     out.rejected_reverse = true;
     out.result.status = PlanStatus::kNoPath;
     out.result.trajectory = {};
-    out.result.message = "rejected: reverses " + std::to_string(out.reverse_m) +
-                         " m (front laser only), no forward plan, and " + std::to_string(remembered_tracks) +
-                         " pedestrian(s) remembered around the car";
+    out.result.message = "rejected: reverses " + std::to_string(out.reverse_m) + " m (front laser only; bound " +
+                         std::to_string(policy.max_reverse_m) + " m), no forward plan, " +
+                         std::to_string(remembered_tracks) + " pedestrian(s) remembered around the car";
   }
   return out;
 }

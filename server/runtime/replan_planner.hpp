@@ -9,15 +9,16 @@
 //  3. with no people margin left, an invalid start (the avoidance may leave the car closer to an
 //     obstacle than the planner's safety margin) is planned again with no safety margin;
 //  4. reverse policy: the CyCab's only laser looks forward; a plan that reverses farther than
-//     max_reverse_m is planned again forward-only; when there is no forward plan the reversing one
-//     is kept only if nobody is remembered around the car (remembered_tracks == 0, the blind-zone
-//     guard, whose static rear check still caps the reverse speed), else the replan fails with
-//     "rejected" (the car holds its place, the monitor asks again after its cooldown) unless a search with
-//     reverse priced people_reverse_factor per metre finds a plan that reverses at most max_reverse_m.
+//     max_reverse_m is planned again forward-only; when there is no forward plan, a search with
+//     reverse priced people_reverse_factor per metre (back out a few metres, then forward) is kept
+//     when it reverses at most max_reverse_m; else the replan fails with "rejected" (the car holds
+//     its place, the monitor asks again after its cooldown), whoever is remembered round the car.
 //     With forward_first, forward-only plans are searched first (below).
-//     (students001 seed 6: a 54.8 m all-reverse replan through the crowd, 18 rear contacts;
-//     exec_static seed 1: stuck facing a parked row through 50 rejected replans without the
-//     remembered_tracks exception.)
+//     (students001 seed 6: a 54.8 m all-reverse replan through the crowd, 18 rear contacts. Until
+//     session 14 the reversing plan was kept when nobody was remembered, for exec_static seed 1, then
+//     stuck facing a parked row through 50 rejected replans; exec_static has needed no replan for many
+//     sessions (20 seeds, 0 replans), and a 64 m blind reverse kept so met three people in zara01 with
+//     the walk-in replay.)
 // Thread-safety: a pure function of its arguments (plans on its own grids); may run on any thread.
 #include <cstdint>
 #include <memory>
@@ -34,7 +35,7 @@ namespace bisnav {
 struct ReplanPolicy {
   RecentObstacleOptions obstacles;   // live_margin_m is set per attempt from people_margin_m
   double people_margin_m = 1.0;      // first attempt; then half, then 0
-  double max_reverse_m = 10.0;       // longer reverse driving is planned again forward-only
+  double max_reverse_m = 10.0;       // longer reverse driving: forward-only, a short back-out, or refused
   // The runner's reverse gate holds any reverse motion now (TickTelemetry::out_of_view_near > 0: someone
   // remembered near the car is out of the laser's view, the space behind was not seen free): plans are
   // searched forward-only first (the people-margin sequence, then the stored map alone: the people of the

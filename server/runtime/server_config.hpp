@@ -71,7 +71,7 @@ struct ServerConfig {
   bool replan_enabled = true;
   ReplanOptions replan;
   double replan_people_margin_m = 1.0;  // replans keep this from obstacles the stored map does not explain
-  double replan_max_reverse_m = 10.0;   // longer reverse driving in a replan: forward-only, see replan_planner.hpp
+  double replan_max_reverse_m = 10.0;   // longer reverse driving in a replan: forward-only / short back-out / refused (replan_planner.hpp)
   long replan_forward_search_iterations = 0;  // ReplanPolicy::forward_search_iterations (0: the planner's)
   std::string log_level = "info";
 };

@@ -88,7 +88,10 @@ TEST(ReplanPlanner, StartInsideThePeopleMarginFallsBackToHalfThenNone) {
   EXPECT_DOUBLE_EQ(clear.people_margin_m, 1.0);
 }
 
-TEST(ReplanPlanner, LongReverseIsRejectedWhenPeopleAreRememberedKeptWhenNobodyIs) {
+TEST(ReplanPlanner, LongReverseIsRejectedWhoeverIsRememberedKeptWithinARaisedBound) {
+  // Session 14: rejected with nobody remembered too (before, kept: a 64 m blind reverse in zara01 with
+  // the walk-in replay met three people who had walked in behind the car). A vehicle that sees behind
+  // raises max_reverse_m.
   const auto model = test::cycab();
   const test::PlanningWorld lane = deadEndLane();
   const OccupancyGrid& stored = lane.stored;
@@ -96,7 +99,14 @@ TEST(ReplanPlanner, LongReverseIsRejectedWhenPeopleAreRememberedKeptWhenNobodyIs
   const PlanRequest& req = lane.req;
   ReplanPolicy policy;
   policy.max_reverse_m = 10.0;
-  const ReplanOutcome kept = planReplan(model, stored, field, {}, req, options(), policy, 0);
+  const ReplanOutcome alone = planReplan(model, stored, field, {}, req, options(), policy, 0);
+  EXPECT_EQ(alone.result.status, PlanStatus::kNoPath);
+  EXPECT_TRUE(alone.rejected_reverse);
+  EXPECT_GT(alone.reverse_m, 10.0);
+  EXPECT_NE(alone.result.message.find("bound 10.0"), std::string::npos) << alone.result.message;
+  ReplanPolicy raised = policy;
+  raised.max_reverse_m = 100.0;
+  const ReplanOutcome kept = planReplan(model, stored, field, {}, req, options(), raised, 0);
   ASSERT_EQ(kept.result.status, PlanStatus::kExact) << kept.result.message;
   EXPECT_GT(kept.reverse_m, 10.0);
   EXPECT_FALSE(kept.forward_only);
@@ -162,13 +172,16 @@ TEST(ReplanPlanner, WithTheNoseAtAWallAmongPeopleTheCarBacksOutAFewMetresInstead
   // Nobody remembered: the same short back-out. Reversing blind farther than max_reverse_m is the last
   // resort whoever is remembered (session 14, exec_aggressive seed 12: with nobody remembered a 52.9 m
   // reverse plan was kept, and 5 s into it, at 0.73 m/s, the car backed into a pedestrian who had walked
-  // in behind it). Only with the last resort off is the straight reverse kept.
+  // in behind it). With the last resort off, the straight reverse is rejected too, kept only within a
+  // raised bound.
   const ReplanOutcome alone = planReplan(model, w.stored, w.field, {}, w.req, options(), ReplanPolicy{}, 0);
   ASSERT_EQ(alone.result.status, PlanStatus::kExact);
   EXPECT_TRUE(alone.short_reverse);
   EXPECT_LE(alone.reverse_m, ReplanPolicy{}.max_reverse_m);
   ReplanPolicy no_resort;
   no_resort.people_reverse_factor = 1.0;
+  EXPECT_TRUE(planReplan(model, w.stored, w.field, {}, w.req, options(), no_resort, 0).rejected_reverse);
+  no_resort.max_reverse_m = 100.0;
   const ReplanOutcome straight = planReplan(model, w.stored, w.field, {}, w.req, options(), no_resort, 0);
   ASSERT_EQ(straight.result.status, PlanStatus::kExact);
   EXPECT_FALSE(straight.short_reverse);
