@@ -12,9 +12,10 @@
 // 13): a step that would take an agent's disc deeper into the car's footprint is not taken as it is;
 // the agent slides along the body (the step's component into the nearest edge dropped; session 14), or
 // stands at a corner where that too goes deeper (aggressive agents ignore the car's repulsion, not its
-// body). Standing at every touch kept crossers pressed to the stopped car's bumper for 5-10 s. Before, crossers walked through
-// the stopped car and came out beside or behind it, unseen by its front laser (exec_aggressive seeds 18,
-// 19: the two at-fault contacts left, each with a crosser who had walked through the car 10 s before).
+// body). Standing at every touch kept crossers pressed to the stopped car's bumper for 5-10 s. Before
+// session 13, crossers walked through the stopped car and came out beside or behind it, unseen by its
+// front laser (exec_aggressive seeds 18, 19: the two at-fault contacts left, each with a crosser who
+// had walked through the car 10 s before).
 // Patience: an agent held below stuck_speed for stuck_s while its goal is still ahead (pressed by the
 // car's repulsion against a parked car, or goal-attraction and repulsion in balance: the social force
 // model's local minimum) gives up that goal and picks an ordinary one away from the direction that held it, as a person

@@ -8,11 +8,11 @@
 // alone, anyone within a cell of it made the pose 'in collision' at -0.05 m, session 14) at each
 // keep-clear pose: at the start (a pedestrian touching the car must not make the start invalid) and at
 // the goal (a pedestrian standing there now must not make the goal invalid; the avoidance deals with
-// whoever is still there on arrival). Stored
-// obstacles inside those boxes are kept. (A 1.6 m disc around R, the former rule, left the front
-// bumper's neighbourhood blocked - the bumper is 2.1 m ahead of R: 'start in collision' in most crowd
-// replans; a box grown by margin + 0.4 m erased the unmapped car the car was blocked by 1 m ahead and
-// the replan drove into it again - exec_static seed 4. Hence the footprint + 0.1 m.)
+// whoever is still there on arrival). Stored obstacles inside those boxes are kept. (A 1.6 m disc
+// around R, the former rule, left the front bumper's neighbourhood blocked - the bumper is 2.1 m ahead
+// of R: 'start in collision' in most crowd replans; a box grown by margin + 0.4 m erased the unmapped
+// car the car was blocked by 1 m ahead and the replan drove into it again - exec_static seed 4. Hence
+// the footprint + 0.1 m, and the cell.)
 // Live margin (people): a seen cell that the stored map does not explain (farther than
 // `explained_m` from a stored obstacle, by `stored_field`) is a pedestrian or another newcomer; it is
 // grown by `live_margin_m`, so the replan keeps the clearance at which the Bayesian avoidance lets the
