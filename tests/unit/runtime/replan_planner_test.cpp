@@ -43,7 +43,7 @@ test::PlanningWorld openGround(double w, double h, const Vec2& start, const Vec2
   return world;
 }
 
-TEST(ReplanPlanner, ACrowdDetourLeavesFromBesideSomeoneTouchingTheCar) {
+TEST(ReplanPlanner, ACrowdDetourLeavesFromBesideSomeoneAtTheCarsSide) {
   // Open ground, the goal 25 m ahead; a remembered pedestrian 0.3 m beside the car's left side, his
   // 1.2 m crowd disc over the whole footprint band. The cells kept clear round the start must reach
   // beyond what the planner's footprint check reads there (its boundary discs and the distance field's

@@ -135,7 +135,8 @@ TEST(SimSocialForce, CrossersDoNotWalkThroughTheCar) {
       }).refused;
   EXPECT_GT(refused, 0u);        // they do walk at it (they ignore it)
   EXPECT_GE(deepest, -1e-9);     // never inside: from outside, a step into the body is not taken
-  std::printf("CAR BODY: %zu steps into the stopped car not taken, %d agent-ticks touching\n", refused, touching);
+  std::printf("CAR BODY: %zu steps into the stopped car not taken as they were, %d agent-ticks touching\n", refused,
+              touching);
 }
 
 // A crosser whose way runs into the stopped car goes round it: most steps the body refuses are taken
