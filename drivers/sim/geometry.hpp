@@ -85,14 +85,16 @@ inline bool pointInPolygon(const Vec2& p, const std::vector<Vec2>& poly) {
   return inside;
 }
 
-// The point of a closed polygon's boundary nearest to p.
+// The point of a closed polygon's boundary nearest to p (p itself for an empty polygon).
 inline Vec2 nearestOnPolygon(const Vec2& p, const std::vector<Vec2>& poly) {
+  if (poly.empty()) return p;
   Vec2 best = poly.front();
   double d = kNoHit;
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
     const Vec2 q = closestOnSegment(p, poly[j], poly[i]);
-    if ((q - p).norm() < d) {
-      d = (q - p).norm();
+    const double dq = (q - p).norm();
+    if (dq < d) {
+      d = dq;
       best = q;
     }
   }
@@ -101,8 +103,8 @@ inline Vec2 nearestOnPolygon(const Vec2& p, const std::vector<Vec2>& poly) {
 
 // Signed distance from p to a closed polygon's boundary: negative inside.
 inline double pointPolygonSignedDistance(const Vec2& p, const std::vector<Vec2>& poly) {
-  double d = kNoHit;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) d = std::min(d, pointSegmentDistance(p, poly[j], poly[i]));
+  if (poly.empty()) return kNoHit;
+  const double d = (nearestOnPolygon(p, poly) - p).norm();
   return pointInPolygon(p, poly) ? -d : d;
 }
 

@@ -146,14 +146,15 @@ void SocialForceCrowd::step(double /*t*/, double dt, const World& world, const C
     // have moved onto the agent).
     if (car.footprint.size() >= 3) {
       const double d_now = polygonCircleDistance(car.footprint, a.p.position, a.p.radius);
-      if (polygonCircleDistance(car.footprint, next, a.p.radius) < std::min(0.0, d_now)) {
+      const auto deeper = [&](const Vec2& q) { return polygonCircleDistance(car.footprint, q, a.p.radius) < std::min(0.0, d_now); };
+      if (deeper(next)) {
         ++car_refused_;
         const Vec2 to_edge = nearestOnPolygon(a.p.position, car.footprint) - a.p.position;
         const Vec2 into = pointInPolygon(a.p.position, car.footprint) ? Vec2(-to_edge) : to_edge;
         const double n = into.norm();
         const Vec2 slide = n > 1e-9 ? Vec2(v - std::max(0.0, v.dot(into / n)) * (into / n)) : Vec2::Zero();
         const Vec2 slid = a.p.position + slide * dt;
-        if (polygonCircleDistance(car.footprint, slid, a.p.radius) < std::min(0.0, d_now)) {
+        if (deeper(slid)) {
           v = Vec2::Zero();
           next = a.p.position;
         } else {
