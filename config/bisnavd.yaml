@@ -24,6 +24,7 @@ bisnavd:
     # actuator_lag: {steer_s: 0.1, speed_s: 0.3}   # servo time constants the flat law leads (default: the simulator's steer_tau / speed_tau; 0 with can)
     static_relief: true              # avoidance: returns the stored map explains count farther while on the plan (docs/execution.md)
     crowd_detour: true               # replan round a crowd that fills the path ahead (needs static_relief; docs/execution.md "Session 11")
+    crowd_creep: true                # creep forward among people when the swept footprint is free (needs static_relief; "Session 15")
   backend:
     vehicle: sim                     # sim | can   (can: drivers/can CanVehicle, docs/can.md)
     laser: sim                       # sim | sick  (sim needs vehicle: sim; sick: drivers/laser SickLaser, docs/laser.md)

@@ -37,7 +37,8 @@
 namespace bisnav {
 
 struct CreepOptions {
-  bool enabled = false;         // off by default (scenario driver key crowd_creep): see docs/execution.md session 6
+  bool enabled = true;          // scenario driver key crowd_creep, bisnavd control.crowd_creep (on by default since
+                                // session 15; off in sessions 6-14: docs/execution.md "Session 15")
   double speed = 0.3;            // m/s, creep speed (stops within 0.21 m: 0.5 s dead time, then 0.8 m/s^2)
   double margin = 0.3;           // m, free length required beyond the stopping distance
   double lateral_margin = 0.15;  // m, the footprint grown by this on every side for the sweep

@@ -212,6 +212,7 @@ MissionRunnerOptions AppImpl::runnerOptions(const Pose2& goal) const {
   opt.flat_law.speed_lead_s = speedLagS();
   opt.speed_servo.tau_s = speedLagS();  // the limiter's servo guard (command_limiter.hpp)
   opt.crowd_detour.enabled = cfg_.crowd_detour;
+  opt.creep.enabled = cfg_.crowd_creep;
   return opt;
 }
 

@@ -37,7 +37,7 @@ struct AutoConfig {
   bool slam = true;
   SlamFilterType filter = SlamFilterType::kGpf;
   bool prediction = true, avoidance = true, static_relief = true;
-  bool crowd_creep = false;  // navigation/avoidance/crowd_creep.hpp (off by default: docs/execution.md session 6)
+  bool crowd_creep = true;  // navigation/avoidance/crowd_creep.hpp (on by default since session 15: docs/execution.md)
   CrowdDetourOptions crowd_detour;  // crowd_detour.hpp (scenario key crowd_detour: true | false | {options})
   StaticReliefOptions relief;  // static_relief_options (navigation/avoidance/static_relief.hpp)
   double budget_s = 5.0, safety_margin = 0.15, replan_latency_s = 0.5;
@@ -522,7 +522,7 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
     cfg.prediction = b.boolean("prediction", true);
     cfg.avoidance = b.boolean("avoidance", true);
     cfg.static_relief = b.boolean("static_relief", true);
-    cfg.crowd_creep = b.boolean("crowd_creep", false);
+    cfg.crowd_creep = b.boolean("crowd_creep", cfg.crowd_creep);
     if (b.has("crowd_detour")) cfg.crowd_detour = crowdDetourFrom(b, cfg.crowd_detour);
     if (auto r = b.optional("static_relief_options")) {
       r->rejectUnknown({"relief_m", "guard_m", "ramp_m", "match_radius_m"});

@@ -51,6 +51,7 @@ struct ServerConfig {
   double speed_lag_s = -1.0;
   bool static_relief = true;
   bool crowd_detour = true;  // control.crowd_detour: replan round a crowd filling the path ahead (crowd_detour.hpp)
+  bool crowd_creep = true;   // control.crowd_creep: creep forward among people when the sweep is free (crowd_creep.hpp)
   int control_rt_priority = 10;  // SCHED_FIFO priority of the control thread; 0 = normal scheduling
   int io_nice = 5;               // nice of the networking (io) and auth threads when the control thread is not SCHED_FIFO
   int planner_nice = 10;         // nice of the planner worker

@@ -3,6 +3,7 @@
 // blocked lane that forces a replan. Uses the scenario files under config/scenarios (exec_*).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -121,6 +122,40 @@ TEST(ExecMission, ACrowdDetourKeyOutOfRangeIsNamed) {
     ASSERT_FALSE(m.ok()) << value;
     EXPECT_NE(m.error().toString().find(key), std::string::npos) << m.error().toString();
   }
+}
+
+// uni_examples seed 4 (session 15): after a stop among people the car stands nose-in 0.6-1.1 m from a
+// parked row, heading 30-40 deg off the lane; in TTB mode the parked cars count in the sectors (raw), so
+// the avoidance keeps V = 0, and the reverse plans are held because someone remembered is out of view.
+// Without the crowd creep it stood there 70 s (t = 36-106 s) and arrived at 236.6 s of the 240 s limit;
+// the creep moves it forward-right along a swept footprint that is free of every return and of the
+// stored map's edges, the governor agreeing. The same seed with `crowd_creep: false` is the baseline.
+TEST(ExecMission, TheCrowdCreepGetsTheCarOutOfANoseInStopAmongPeople) {
+  if (!std::filesystem::exists("../shared/data/eth_ucy_trajectron/uni_examples.txt"))
+    GTEST_SKIP() << "../shared/data/eth_ucy_trajectron is absent (public ETH/UCY data)";
+  const std::string off_file = "config/scenarios/tmp_creep_off_test.yaml";
+  {
+    std::ifstream in("config/scenarios/exec_crowd_uni_examples.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string y = text.str();
+    const std::size_t at = y.find("    type: autonomous");
+    ASSERT_NE(at, std::string::npos);
+    y.insert(at, "    crowd_creep: false\n");
+    std::ofstream(off_file) << y;
+  }
+  const nlohmann::json off = run(off_file, 4);
+  std::filesystem::remove(off_file);
+  const nlohmann::json on = run("config/scenarios/exec_crowd_uni_examples.yaml", 4);
+  ASSERT_TRUE(on.contains("time_s") && off.contains("time_s")) << on.dump(1) << off.dump(1);
+  std::printf("uni_examples seed 4: creep off %.1f s (reached %d), creep on %.1f s (reached %d)\n",
+              off["time_s"].get<double>(), off["reached"].get<bool>(), on["time_s"].get<double>(), on["reached"].get<bool>());
+  EXPECT_FALSE(off["crowd_creep"].get<bool>());
+  EXPECT_TRUE(on["crowd_creep"].get<bool>());
+  EXPECT_TRUE(on["reached"].get<bool>()) << on.dump(1);
+  EXPECT_LT(on["time_s"].get<double>(), off["time_s"].get<double>() - 40.0);
+  EXPECT_EQ(on["collisions"]["pedestrian_at_fault"].get<int>(), 0) << on["collisions"].dump(1);
+  EXPECT_EQ(on["collisions"]["static"].get<int>(), 0);
 }
 
 // The van + pallet in lane 1 are not in the map: the car is blocked, replans and gets through.

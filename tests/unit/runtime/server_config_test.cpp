@@ -80,16 +80,18 @@ TEST(ServerConfig, ExecutionOptions) {
   EXPECT_LT(d->speed_lag_s, 0.0);  // ... and speed_tau
   EXPECT_TRUE(d->static_relief);
   EXPECT_TRUE(d->crowd_detour);
+  EXPECT_TRUE(d->crowd_creep);
   EXPECT_DOUBLE_EQ(d->replan_people_margin_m, 1.0);
   EXPECT_DOUBLE_EQ(d->replan_max_reverse_m, 10.0);
   EXPECT_DOUBLE_EQ(d->planner_safety_margin_m, 0.15);
-  auto c = load("bisnavd:\n  control: {actuator_lag: {steer_s: 0.12, speed_s: 0.25}, static_relief: false, crowd_detour: false}\n  backend:\n" + kScenario +
+  auto c = load("bisnavd:\n  control: {actuator_lag: {steer_s: 0.12, speed_s: 0.25}, static_relief: false, crowd_detour: false, crowd_creep: false}\n  backend:\n" + kScenario +
                 "  planner: {safety_margin_m: 0.2, replan: {people_margin_m: 0.8, max_reverse_m: 25}}\n");
   ASSERT_TRUE(c.ok()) << c.error().toString();
   EXPECT_DOUBLE_EQ(c->steer_lag_s, 0.12);
   EXPECT_DOUBLE_EQ(c->speed_lag_s, 0.25);
   EXPECT_FALSE(c->static_relief);
   EXPECT_FALSE(c->crowd_detour);
+  EXPECT_FALSE(c->crowd_creep);
   EXPECT_DOUBLE_EQ(c->planner_safety_margin_m, 0.2);
   EXPECT_DOUBLE_EQ(c->replan_people_margin_m, 0.8);
   EXPECT_DOUBLE_EQ(c->replan_max_reverse_m, 25.0);
