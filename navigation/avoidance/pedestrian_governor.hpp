@@ -100,6 +100,7 @@ class PedestrianGovernor {
   double stoppingDistance(double u) const { return u * opt_.lag_s + u * u / (2.0 * opt_.decel); }
   const PedestrianGovernorOptions& options() const { return opt_; }
   void setUseVelocity(bool on) { opt_.use_velocity = on; }
+  bool usesVelocity() const { return opt_.use_velocity; }
 
  private:
   bool conflict(double u, double sign, const BlindZoneGuard& memory, const Pose2& vehicle_from_map, double now,

@@ -451,10 +451,13 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     if (avoided.v == 0.0) avoided.phi = desired.phi;
     // Crowd creep (crowd_creep.hpp): forward, among people, the footprint's sweep over the stopping
     // distance + margin free of returns for the measured and the chosen steering, the governor agreeing.
+    // Only with the observed motion (prediction on): a governor that predicts every pedestrian standing
+    // does not stop the creep for someone walking towards the car (session 15, prediction off:
+    // uni_examples 18 at-fault contacts, 12 not fresh, with the creep against 11, 3, without).
     const double u_creep = std::min(creep_.options().speed, desired.v);
     bool blinded = false;
     for (int k = 0; k < sectors_raw_.count; ++k) blinded = blinded || sectors_raw_.d[static_cast<std::size_t>(k)] <= 0.0;
-    if (creep_.options().enabled && people_known && !blinded && desired.v > opt_.avoidance_stop_speed && avoided.v >= 0.0 &&
+    if (creep_.options().enabled && governor_.usesVelocity() && people_known && !blinded && desired.v > opt_.avoidance_stop_speed && avoided.v >= 0.0 &&
         avoided.v < u_creep && creep_.peopleNear(blind_, pose, now) > 0) {
       const Pose2 vehicle_from_map = pose.inverse();
       for (int i = 0; i < near_count_; ++i)

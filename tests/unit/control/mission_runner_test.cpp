@@ -349,6 +349,7 @@ struct FollowSetup {
   // A 0.3 m deep obstacle across the lane at x = stored_box_x in the STORED map only (the laser does not
   // see it: a parked car where the front laser does not look).
   double stored_box_x = 1e6;
+  bool prediction = true;  // MissionRunner::setPrediction (the creep needs the governor's observed motion)
 };
 FollowResult followAWalker(bool creep, double walk_speed, double side_y, const FollowSetup& setup = {}) {
   Rig rig;
@@ -359,6 +360,7 @@ FollowResult followAWalker(bool creep, double walk_speed, double side_y, const F
   opt.creep.enabled = creep;
   opt.creep.side_closing_max = setup.side_closing_max;
   MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock);
+  runner.setPrediction(setup.prediction);
   // An empty static map (the creep and the side check need it: tracks are then unmapped returns only).
   OccupancyGrid empty;
   empty.geometry.origin = Vec2(-10.0, -10.0);
@@ -411,6 +413,18 @@ TEST(MissionRunner, FollowsASlowPedestrianItCannotPassInsteadOfStandingBehindHim
   EXPECT_TRUE(with.crept);
   EXPECT_GT(with.travelled, without.travelled + 2.0);
   EXPECT_GT(with.min_gap, 0.3);
+}
+
+// Without the observed motion (prediction off: the governor predicts every pedestrian standing) the
+// creep does not act: the governor is one of its safety conditions, and one that ignores walking people
+// does not stop it for someone walking towards the car (session 15: uni_examples with prediction off,
+// 18 at-fault contacts with the creep, 11 without).
+TEST(MissionRunner, TheCreepNeedsTheObservedMotion) {
+  const FollowResult without = followAWalker(false, 0.25, 1.2, {.prediction = false});
+  const FollowResult r = followAWalker(true, 0.25, 1.2, {.prediction = false});
+  std::printf("prediction off: creep enabled travelled %.2f m, disabled %.2f m\n", r.travelled, without.travelled);
+  EXPECT_FALSE(r.crept);
+  EXPECT_NEAR(r.travelled, without.travelled, 1e-9);
 }
 
 // The creep's sweep checks the stored map's obstacle edges too (MissionRunner::appendStaticEdges): an
