@@ -3,6 +3,7 @@
 // blocked lane that forces a replan. Uses the scenario files under config/scenarios (exec_*).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -121,6 +122,29 @@ TEST(ExecMission, ACrowdDetourKeyOutOfRangeIsNamed) {
     std::filesystem::remove(file);
     ASSERT_FALSE(m.ok()) << value;
     EXPECT_NE(m.error().toString().find(key), std::string::npos) << m.error().toString();
+  }
+}
+
+// Other vehicles on the static route (session 15, config/vehicle/gen_*.yaml): a longer bi-steerable car
+// with partial rear steering (L = 1.6 m, k = -0.5, 2.3 x 1.4 m, phi_max 0.30) and an ordinary
+// front-steered car (k = 0, phi_max 0.5). The whole stack (map, planner, flat law, avoidance) takes its
+// geometry and limits from the vehicle file; seed 1 holds the static targets for both (20-seed worst
+// cases in docs/execution.md "Session 15": the front-steered car's three-point turn reaches 0.24 m).
+TEST(ExecMission, OtherVehiclesFollowTheStaticRoute) {
+  const nlohmann::json cycab = run("config/scenarios/exec_static.yaml", 1);
+  ASSERT_TRUE(cycab.contains("plan")) << cycab.dump(1);
+  for (const char* file : {"config/scenarios/gen_static_long.yaml", "config/scenarios/gen_static_front_steer.yaml"}) {
+    const nlohmann::json m = run(file, 1);
+    ASSERT_TRUE(m.contains("reached") && m.contains("plan")) << file << m.dump(1);
+    // Planned for that car, not the CyCab (1 cusp, 75.1 m): the long car's path is 77.5 m, the
+    // front-steered car's 78.3 m with 3 cusps.
+    EXPECT_GT(std::abs(m["plan"]["length_m"].get<double>() - cycab["plan"]["length_m"].get<double>()), 1.0) << file;
+    EXPECT_TRUE(m["reached"].get<bool>()) << file;
+    EXPECT_EQ(m["collisions"]["static"].get<int>(), 0) << file;
+    EXPECT_GT(m["mode_fraction"]["flat"].get<double>(), 0.95) << file;
+    EXPECT_LT(m["tracking"]["lateral_rms_m"].get<double>(), 0.05) << file;
+    EXPECT_LT(m["tracking"]["lateral_max_m"].get<double>(), 0.15) << file;
+    EXPECT_LT(m["tracking"]["heading_rms_deg"].get<double>(), 2.0) << file;
   }
 }
 
