@@ -256,7 +256,7 @@ class AutonomousDriver final : public ScenarioDriver {
     m["localiser"] = cfg_.slam ? (slam_ ? slam_->name() : "slam") : "odometry";
     m["prediction"] = cfg_.prediction;
     m["static_relief"] = cfg_.static_relief;
-    m["crowd_creep"] = cfg_.crowd_creep && cfg_.prediction;  // the creep acts only with the observed motion
+    m["crowd_creep"] = runner_ ? runner_->creepActive() : cfg_.crowd_creep;  // as the runner applies it (needs the prediction)
     m["crowd_detour"] = cfg_.crowd_detour.enabled;
     m["plan"] = plan_info_;
     m["replans_failed"] = replans_failed_;

@@ -457,7 +457,7 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
     const double u_creep = std::min(creep_.options().speed, desired.v);
     bool blinded = false;
     for (int k = 0; k < sectors_raw_.count; ++k) blinded = blinded || sectors_raw_.d[static_cast<std::size_t>(k)] <= 0.0;
-    if (creep_.options().enabled && governor_.usesVelocity() && people_known && !blinded && desired.v > opt_.avoidance_stop_speed && avoided.v >= 0.0 &&
+    if (creepActive() && people_known && !blinded && desired.v > opt_.avoidance_stop_speed && avoided.v >= 0.0 &&
         avoided.v < u_creep && creep_.peopleNear(blind_, pose, now) > 0) {
       const Pose2 vehicle_from_map = pose.inverse();
       for (int i = 0; i < near_count_; ++i)

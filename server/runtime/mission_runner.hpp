@@ -214,6 +214,9 @@ class MissionRunner {
   TickTelemetry latestTelemetry() const;
   const TickTelemetry& lastTelemetry() const { return tel_; }  // control thread only
   bool arrived() const { return arrived_; }
+  // The crowd creep can act: enabled, and with the observed motion (the governor is one of its safety
+  // conditions; one that predicts every pedestrian standing does not stop it for someone walking in).
+  bool creepActive() const { return creep_.options().enabled && governor_.usesVelocity(); }
   void requestDistribution(bool on) { want_distribution_.store(on, std::memory_order_relaxed); }
   // Observed pedestrian motion on / off: the sectors' TTC shortening (tracks.hpp) and the governor's
   // constant-velocity prediction (off: every tracked pedestrian is predicted standing, with the accel bound).

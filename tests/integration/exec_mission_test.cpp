@@ -30,6 +30,20 @@ nlohmann::json run(const std::string& file, std::uint64_t seed = 1) {
   return m.ok() ? *m : nlohmann::json::object();
 }
 
+// Writes `to` (beside the exec_* files, so the scenario's relative paths hold): the scenario `from` with
+// `line` added to its driver block. False when `from` has no autonomous driver block.
+bool copyWithDriverLine(const std::string& from, const std::string& to, const std::string& line) {
+  std::ifstream in(from);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string y = text.str();
+  const std::size_t at = y.find("    type: autonomous");
+  if (at == std::string::npos) return false;
+  y.insert(at, "    " + line + "\n");
+  std::ofstream(to) << y;
+  return true;
+}
+
 TEST(ExecMission, WholeMissionWithMappingPhaseReachesTheGoal) {
   const nlohmann::json m = run("config/scenarios/exec_short_mission.yaml");
   ASSERT_TRUE(m.contains("reached")) << m.dump(1);
@@ -107,16 +121,7 @@ TEST(ExecMission, ACrowdDetourKeyOutOfRangeIsNamed) {
   const std::string file = "config/scenarios/tmp_crowd_detour_key_test.yaml";
   for (const auto& [value, key] : {std::pair{"min_pedestrians: 0", "crowd_detour.min_pedestrians"},
                                    std::pair{"max_reverse_m: -1", "crowd_detour.max_reverse_m"}}) {
-    {
-      std::ifstream in("config/scenarios/exec_short_mission.yaml");
-      std::stringstream text;
-      text << in.rdbuf();
-      std::string y = text.str();
-      const std::size_t at = y.find("    type: autonomous");
-      ASSERT_NE(at, std::string::npos);
-      y.insert(at, std::string("    crowd_detour: {") + value + "}\n");
-      std::ofstream(file) << y;
-    }
+    ASSERT_TRUE(copyWithDriverLine("config/scenarios/exec_short_mission.yaml", file, std::string("crowd_detour: {") + value + "}"));
     RunOptions opt;
     const auto m = runScenarioFile(file, opt);
     std::filesystem::remove(file);
@@ -158,16 +163,7 @@ TEST(ExecMission, TheCrowdCreepGetsTheCarOutOfANoseInStopAmongPeople) {
   if (!std::filesystem::exists("../shared/data/eth_ucy_trajectron/uni_examples.txt"))
     GTEST_SKIP() << "../shared/data/eth_ucy_trajectron is absent (public ETH/UCY data)";
   const std::string off_file = "config/scenarios/tmp_creep_off_test.yaml";
-  {
-    std::ifstream in("config/scenarios/exec_crowd_uni_examples.yaml");
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string y = text.str();
-    const std::size_t at = y.find("    type: autonomous");
-    ASSERT_NE(at, std::string::npos);
-    y.insert(at, "    crowd_creep: false\n");
-    std::ofstream(off_file) << y;
-  }
+  ASSERT_TRUE(copyWithDriverLine("config/scenarios/exec_crowd_uni_examples.yaml", off_file, "crowd_creep: false"));
   const nlohmann::json off = run(off_file, 4);
   std::filesystem::remove(off_file);
   const nlohmann::json on = run("config/scenarios/exec_crowd_uni_examples.yaml", 4);
