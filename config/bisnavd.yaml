@@ -25,6 +25,7 @@ bisnavd:
     static_relief: true              # avoidance: returns the stored map explains count farther while on the plan (docs/execution.md)
     crowd_detour: true               # replan round a crowd that fills the path ahead (needs static_relief; docs/execution.md "Session 11")
     crowd_creep: true                # creep forward among people when the swept footprint is free (needs static_relief; "Session 15")
+    crowd_reverse_speed: 0.3         # m/s, reverse no faster while people were seen lately (front laser only; 0 = no cap; "Session 16")
   backend:
     vehicle: sim                     # sim | can   (can: drivers/can CanVehicle, docs/can.md)
     laser: sim                       # sim | sick  (sim needs vehicle: sim; sick: drivers/laser SickLaser, docs/laser.md)

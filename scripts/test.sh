@@ -22,6 +22,9 @@ if [ -f tests/e2e/run.sh ]; then
     # A browser run on a loaded 2-core machine can miss a timing window (docs/ui.md, "Known gaps"):
     # the whole suite runs once more on a fresh server, logged; a second failure fails the build.
     echo "== Browser end-to-end tests FAILED; running the whole suite once more on a fresh server"
+    # Keep the failed run's screenshots and server log (the second run writes test-output/e2e anew).
+    rm -rf test-output/e2e-first-run && mv test-output/e2e test-output/e2e-first-run || true
+    echo "   (the failed run's screenshots and bisnavd.log: test-output/e2e-first-run)"
     bash tests/e2e/run.sh "$ROOT/build"
   fi
 fi

@@ -40,6 +40,14 @@ struct BlindZoneOptions {
   double lag_s = 0.4;           // s, actuator + detection latency assumed for the cap (CyCab: 0.3 s servo + command_lag_s)
   double command_lag_s = 0.1;   // s, the part of lag_s that is not the speed servo (the runner fits lag_s to the vehicle)
   double stop_distance = 0.3;   // m, clearance kept when stopped
+  // m/s, reverse speed cap while people are about (the runner: a remembered sighting, i.e. seen within
+  // memory_s, last within crowd_reverse_radius_m of R; <= 0 = no cap). Nothing behind is in the front
+  // laser's field, and who is behind need not have been seen at all: a car backing up 9 m onto its goal at
+  // 0.7-0.9 m/s had ten people of a milling crowd within 15 m behind it, none ever tracked, while the
+  // people it remembered were farther away; it caught up with one walking away at 0.5 m/s (session 16).
+  // At this speed a walking person is not caught up with, and the car stops within ~0.2 m.
+  double crowd_reverse_speed = 0.3;
+  double crowd_reverse_radius_m = 50.0;  // m: the laser's range, i.e. anyone seen lately
   int capacity = 128;           // remembered tracks
   double static_hit_m = 0.05;   // m, field distance that counts as touching a mapped obstacle
   double static_range_m = 4.0;  // m, how far back the static march looks

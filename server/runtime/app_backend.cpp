@@ -213,6 +213,7 @@ MissionRunnerOptions AppImpl::runnerOptions(const Pose2& goal) const {
   opt.speed_servo.tau_s = speedLagS();  // the limiter's servo guard (command_limiter.hpp)
   opt.crowd_detour.enabled = cfg_.crowd_detour;
   opt.creep.enabled = cfg_.crowd_creep;
+  opt.blind_zone.crowd_reverse_speed = cfg_.crowd_reverse_speed;
   return opt;
 }
 

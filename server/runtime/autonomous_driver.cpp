@@ -38,6 +38,7 @@ struct AutoConfig {
   SlamFilterType filter = SlamFilterType::kGpf;
   bool prediction = true, avoidance = true, static_relief = true;
   bool crowd_creep = true;  // navigation/avoidance/crowd_creep.hpp (on by default since session 15: docs/execution.md)
+  double crowd_reverse_speed = BlindZoneOptions{}.crowd_reverse_speed;  // m/s, blind_zone_guard.hpp (0 = no cap)
   CrowdDetourOptions crowd_detour;  // crowd_detour.hpp (scenario key crowd_detour: true | false | {options})
   StaticReliefOptions relief;  // static_relief_options (navigation/avoidance/static_relief.hpp)
   double budget_s = 5.0, safety_margin = 0.15, replan_latency_s = 0.5;
@@ -380,6 +381,7 @@ class AutonomousDriver final : public ScenarioDriver {
     opt.speed_servo.tau_s = cfg_.speed_lag_s;  // the limiter's servo guard (command_limiter.hpp)
     opt.static_relief = cfg_.relief;
     opt.creep.enabled = cfg_.crowd_creep;
+    opt.blind_zone.crowd_reverse_speed = cfg_.crowd_reverse_speed;
     opt.crowd_detour = cfg_.crowd_detour;
     const Pose2 map_from_odom = start * in.odometry_pose.odom_from_vehicle.inverse();
     std::unique_ptr<Localiser> loc;
@@ -501,7 +503,7 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
   auto parsed = toResult([&]() -> bool {
     const YamlView& b = ctx.config;
     b.rejectUnknown({"type", "map", "map_from", "mapping", "goal", "goal_tolerance", "speed", "localiser", "filter",
-                     "prediction", "avoidance", "static_relief", "static_relief_options", "crowd_creep", "crowd_detour", "planner",
+                     "prediction", "avoidance", "static_relief", "static_relief_options", "crowd_creep", "crowd_reverse_speed", "crowd_detour", "planner",
                      "selector", "actuator_lag"});
     const int sources = (b.has("map") ? 1 : 0) + (b.has("map_from") ? 1 : 0) + (b.has("mapping") ? 1 : 0);
     if (sources != 1) b.fail("map", "give exactly one map source: map (saved file), map_from (mapping scenario) or mapping (phase)");
@@ -523,6 +525,7 @@ Result<ScenarioDriverPtr> makeAutonomousDriver(const DriverContext& ctx) {
     cfg.avoidance = b.boolean("avoidance", true);
     cfg.static_relief = b.boolean("static_relief", true);
     cfg.crowd_creep = b.boolean("crowd_creep", cfg.crowd_creep);
+    cfg.crowd_reverse_speed = b.number("crowd_reverse_speed", cfg.crowd_reverse_speed, 0.0, 5.0);
     if (b.has("crowd_detour")) cfg.crowd_detour = crowdDetourFrom(b, cfg.crowd_detour);
     if (auto r = b.optional("static_relief_options")) {
       r->rejectUnknown({"relief_m", "guard_m", "ramp_m", "match_radius_m"});

@@ -412,6 +412,13 @@ Command MissionRunner::tick(double dt, const OdometrySample& odo, const Odometry
       avoided.v = blind_.limitReverse(avoided.v, depth, 0.0);
       tel_.rear_clear_m = std::min(tel_.rear_clear_m, depth);
     }
+    // Among people, reversing blind no faster than crowd_reverse_speed (blind_zone_guard.hpp); not blind
+    // while a second laser's scans arrive (observeAuxScan: its tracks are in the memory the caps above use).
+    const double crowd_reverse = blind_.options().crowd_reverse_speed;
+    const bool rear_watched = !aux_scan_.ranges.empty() && now - aux_scan_.stamp <= opt_.scan_max_age_s;
+    if (crowd_reverse > 0.0 && avoided.v < -crowd_reverse && static_map_ && !rear_watched &&
+        blind_.rememberedOutOfViewWithin(pose, blind_.options().crowd_reverse_radius_m, now, -1.0) > 0)
+      avoided.v = -crowd_reverse;
     // Pedestrians (seen now or remembered): the car must be able to stop before they can reach it.
     // The side check and the creep need "track = pedestrian": only with the static map (the tracker then
     // sees the unmapped returns only; without it the ends of parked cars are tracks too; bisnavd sets it

@@ -51,7 +51,8 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.users_file = resolve(dir, "../var/bisnavd/users.json");
     }
     if (auto k = b.optional("control")) {
-      k->rejectUnknown({"period_s", "teleop_deadman_s", "realtime_priority", "actuator_lag", "static_relief", "crowd_detour", "crowd_creep"});
+      k->rejectUnknown({"period_s", "teleop_deadman_s", "realtime_priority", "actuator_lag", "static_relief", "crowd_detour", "crowd_creep",
+                        "crowd_reverse_speed"});
       c.control_period_s = k->number("period_s", c.control_period_s, 0.005, 0.5);
       c.teleop_deadman_s = k->number("teleop_deadman_s", c.teleop_deadman_s, 0.05, 2.0);
       c.control_rt_priority = k->integer("realtime_priority", c.control_rt_priority, 0, 99);
@@ -63,6 +64,7 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.static_relief = k->boolean("static_relief", c.static_relief);
       c.crowd_detour = k->boolean("crowd_detour", c.crowd_detour);
       c.crowd_creep = k->boolean("crowd_creep", c.crowd_creep);
+      c.crowd_reverse_speed = k->number("crowd_reverse_speed", c.crowd_reverse_speed, 0.0, 2.0);
     }
     const YamlView be = b.child("backend");
     be.rejectUnknown({"type", "vehicle", "laser", "scenario", "can", "sick"});

@@ -397,10 +397,19 @@ async function watchExecution(page, done, timeoutMs, what, stuckS = 20, stillS =
   const t0 = Date.now();
   let stopSince = null;
   let stillSince = null;
+  // The car's trail (every 5 s: pose, speed, law, mission state), printed with a timeout so that a run
+  // that did not arrive can be read afterwards (where it stood, in which law, after which replan).
+  const trail = [];
+  let lastTrail = -Infinity;
   for (;;) {
     const st = await opApi.state();
     if (await done(st)) return st;
     const law = st.controlLaw ?? {};
+    if (Date.now() - lastTrail >= 5000) {
+      lastTrail = Date.now();
+      const p = st.agvPosition ?? {};
+      trail.push(`${((Date.now() - t0) / 1000).toFixed(0)}s (${p.x?.toFixed(2)}, ${p.y?.toFixed(2)}, ${(((p.theta ?? 0) * 180) / Math.PI).toFixed(0)}°) v ${(st.velocity?.vx ?? 0).toFixed(2)} ${law.mode ?? '?'}${law.reason ? ` (${law.reason})` : ''} ${st.mission.state}`);
+    }
     // Standing still in any law while the mission executes (e.g. stuck short of the arrival tolerance).
     if (Math.abs(st.velocity?.vx ?? 0) < 0.02 && ['executing', 'replanning'].includes(st.mission.state)) {
       stillSince ??= Date.now();
@@ -418,7 +427,9 @@ async function watchExecution(page, done, timeoutMs, what, stuckS = 20, stillS =
     } else {
       stopSince = null;
     }
-    if (Date.now() - t0 > timeoutMs) throw new Error(`${what}: timeout; mission ${st.mission.state}, controlLaw ${JSON.stringify(law)}`);
+    if (Date.now() - t0 > timeoutMs) {
+      throw new Error(`${what}: timeout; mission ${st.mission.state}, controlLaw ${JSON.stringify(law)}, goal ${JSON.stringify(st.mission.goal)}; trail: ${trail.join(' | ')}`);
+    }
     await page.waitForTimeout(250);
   }
 }

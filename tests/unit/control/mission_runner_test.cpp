@@ -456,6 +456,60 @@ TEST(MissionRunner, CreepKeepsTheUnseenSidesFromSwingingIntoPeople) {
   EXPECT_LE(r.creep_side_speed, CreepOptions{}.side_closing_max + 1e-6);
 }
 
+// Reversing 10 m at 1 m/s on an empty stored map while a pedestrian walks slowly away 3 m in front of the
+// car (tracked, so nobody is "out of view" and the seen-free gate does not hold): among people the car
+// backs up no faster than crowd_reverse_speed (blind_zone_guard.hpp), since whoever is behind it need
+// not have been seen (session 16: a milling crowd, reverses at 0.7 m/s caught up with people walking
+// away), unless a second laser watches behind it.
+// Returns the largest reverse speed between 2 s (the track confirmed) and 5.5 s (he is 6 m away at ~5.9 s).
+double reverseAwayFromAWalker(bool walker, double crowd_reverse_speed, bool rear_laser = false) {
+  Rig rig;
+  rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.0), 0.0, 0.0, 0.0);
+  const double dt = 0.05;
+  auto opt = optionsTo(-10.0);
+  opt.blind_zone.crowd_reverse_speed = crowd_reverse_speed;
+  MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock);
+  OccupancyGrid empty;
+  empty.geometry.origin = Vec2(-20.0, -10.0);
+  empty.geometry.resolution = 0.1;
+  empty.geometry.width = 400;
+  empty.geometry.height = 200;
+  empty.cells.assign(empty.geometry.cells(), OccupancyGrid::kFree);
+  runner.setStaticMap(std::make_shared<const DistanceField>(buildDistanceField(empty)));
+  runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 10.0, 1.0, -1)));
+  double v_max = 0.0;
+  for (int n = 0; n < 120; ++n) {
+    const double t = n * dt;
+    if (walker) rig.obstacle = Vec2(3.0 + 0.25 * t, 0.0);
+    rig.clock.set(t);
+    rig.sense(t);
+    if (rear_laser) {  // a second laser on the rear bumper, facing back, nothing in its field
+      LaserScan rear = rig.scan;
+      rear.vehicle_from_laser = Pose2{-0.35, 0.0, M_PI};
+      std::fill(rear.ranges.begin(), rear.ranges.end(), std::nanf(""));
+      runner.observeAuxScan(rear);
+    }
+    const Command c = runner.tick(dt, rig.odo, rig.odo_pose, &rig.scan);
+    rig.act(c, dt);
+    if (t >= 2.0 && t <= 5.5) v_max = std::max(v_max, -rig.truth.v);
+  }
+  return v_max;
+}
+
+TEST(MissionRunner, AmongPeopleTheBlindReverseIsSlow) {
+  const double alone = reverseAwayFromAWalker(false, BlindZoneOptions{}.crowd_reverse_speed);
+  const double among = reverseAwayFromAWalker(true, BlindZoneOptions{}.crowd_reverse_speed);
+  const double uncapped = reverseAwayFromAWalker(true, 0.0);
+  const double watched = reverseAwayFromAWalker(true, BlindZoneOptions{}.crowd_reverse_speed, true);
+  std::printf("reverse speed max: alone %.2f m/s, walker in front %.2f m/s (cap off: %.2f m/s; a rear laser: %.2f m/s)\n",
+              alone, among, uncapped, watched);
+  EXPECT_GT(alone, 0.6);     // nobody near: the plan's speed (0.69 m/s by 5.5 s)
+  EXPECT_GT(uncapped, 0.6);  // the cap is what slows it
+  EXPECT_GT(watched, 0.6);   // not blind behind: no cap
+  EXPECT_LE(among, BlindZoneOptions{}.crowd_reverse_speed + 1e-6);
+  EXPECT_GT(among, 0.2);     // slow, not stopped
+}
+
 // Reversing 10 m at 1 m/s towards a pedestrian standing 4 m behind the rear bumper, whom the front laser
 // cannot see; optionally with a second laser on the rear bumper (270 deg facing back, a scan every 0.1 s).
 // Returns the smallest gap between his disc and the rear bumper, and the car's speed at the end.

@@ -81,10 +81,11 @@ TEST(ServerConfig, ExecutionOptions) {
   EXPECT_TRUE(d->static_relief);
   EXPECT_TRUE(d->crowd_detour);
   EXPECT_TRUE(d->crowd_creep);
+  EXPECT_DOUBLE_EQ(d->crowd_reverse_speed, 0.3);
   EXPECT_DOUBLE_EQ(d->replan_people_margin_m, 1.0);
   EXPECT_DOUBLE_EQ(d->replan_max_reverse_m, 10.0);
   EXPECT_DOUBLE_EQ(d->planner_safety_margin_m, 0.15);
-  auto c = load("bisnavd:\n  control: {actuator_lag: {steer_s: 0.12, speed_s: 0.25}, static_relief: false, crowd_detour: false, crowd_creep: false}\n  backend:\n" + kScenario +
+  auto c = load("bisnavd:\n  control: {actuator_lag: {steer_s: 0.12, speed_s: 0.25}, static_relief: false, crowd_detour: false, crowd_creep: false, crowd_reverse_speed: 0}\n  backend:\n" + kScenario +
                 "  planner: {safety_margin_m: 0.2, replan: {people_margin_m: 0.8, max_reverse_m: 25}}\n");
   ASSERT_TRUE(c.ok()) << c.error().toString();
   EXPECT_DOUBLE_EQ(c->steer_lag_s, 0.12);
@@ -92,10 +93,13 @@ TEST(ServerConfig, ExecutionOptions) {
   EXPECT_FALSE(c->static_relief);
   EXPECT_FALSE(c->crowd_detour);
   EXPECT_FALSE(c->crowd_creep);
+  EXPECT_DOUBLE_EQ(c->crowd_reverse_speed, 0.0);
   EXPECT_DOUBLE_EQ(c->planner_safety_margin_m, 0.2);
   EXPECT_DOUBLE_EQ(c->replan_people_margin_m, 0.8);
   EXPECT_DOUBLE_EQ(c->replan_max_reverse_m, 25.0);
   const auto err = [](const Result<ServerConfig>& r) { return r.ok() ? std::string("accepted") : r.error().message; };
+  EXPECT_NE(err(load("bisnavd:\n  control: {crowd_reverse_speed: 3}\n  backend:\n" + kScenario)).find("bisnavd.control.crowd_reverse_speed"),
+            std::string::npos);
   EXPECT_NE(err(load("bisnavd:\n  control: {actuator_lag: {steer_s: 5}}\n  backend:\n" + kScenario)).find("bisnavd.control.actuator_lag.steer_s"),
             std::string::npos);
   EXPECT_NE(err(load("bisnavd:\n  control: {actuator_lag: {speed_s: 5}}\n  backend:\n" + kScenario)).find("bisnavd.control.actuator_lag.speed_s"),
