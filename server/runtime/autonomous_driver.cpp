@@ -427,6 +427,7 @@ class AutonomousDriver final : public ScenarioDriver {
                            {"reverse_m", out.reverse_m}, {"forward_only", out.forward_only},
                            {"forward_first", policy.forward_first}, {"stored_only", out.stored_only},
                            {"short_reverse", out.short_reverse},
+                           {"freed_start", out.freed_start},
                            {"crowd", policy.crowd.size()}, {"crowd_detour", out.crowd_detour},
                            {"people_margin_m", out.people_margin_m}, {"attempts", std::move(attempts)},
                            {"status", std::string(planStatusName(r.status))}, {"length_m", r.length_m},

@@ -1,6 +1,7 @@
 #include "server/runtime/mission_runner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -83,15 +84,37 @@ double sweptStaticClearance(const VehicleModel& model, const VehicleState& from,
     if (rf > 1e-9)
       for (const Vec2& b : outline) reach = std::max(reach, (b - icr).norm() / rf);
   }
+  // An outline point within hit_m of the map at the start (the estimate a few cm into a parked car's
+  // mapped cells, the car nose-in at it) may move as long as it does not get closer than it was: a car
+  // that backs out of such a pose is not stopped by the cells its own nose is in (uni_examples seed 16,
+  // session 16). The first kMaxTouching points are followed so (fixed storage: no allocation).
+  constexpr std::size_t kMaxTouching = 256;
+  constexpr double kDeeper = 0.01;  // m, the field's noise along a tangential move
+  std::array<double, kMaxTouching> start_d;
+  bool touching = false;
   double s = 0.0;
   for (int it = 0; it < 400 && s <= range_m; ++it) {
     const double c = std::cos(q.theta), sn = std::sin(q.theta);
     double d = std::numeric_limits<double>::infinity();
-    for (const Vec2& b : outline) d = std::min(d, field.at(Vec2(q.x + c * b.x() - sn * b.y(), q.y + sn * b.x() + c * b.y())));
+    for (std::size_t k = 0; k < outline.size(); ++k) {
+      const Vec2& b = outline[k];
+      const double dk = field.at(Vec2(q.x + c * b.x() - sn * b.y(), q.y + sn * b.x() + c * b.y()));
+      if (k < kMaxTouching) {
+        if (it == 0) start_d[k] = dk;
+        if (start_d[k] < hit_m) {
+          touching = true;
+          if (dk < start_d[k] - kDeeper) return s;  // deeper than it started
+          continue;                                 // touching, not deeper: not the step's limit
+        }
+      }
+      d = std::min(d, dk);
+    }
     if (d < hit_m) return s;
+    if (!std::isfinite(d)) d = hit_m;  // every point touching: the smallest step
     // No outline point moves more than reach x F's travel: a step of the free distance / reach cannot
     // pass through an obstacle (sphere tracing).
-    const double ds = std::max((d - 0.5 * hit_m) / reach, 0.02);
+    double ds = std::max((d - 0.5 * hit_m) / reach, 0.02);
+    if (touching) ds = std::min(ds, std::max(hit_m / reach, 0.02));  // a touching point checked every few cm
     q = model.step(q, direction >= 0 ? 1.0 : -1.0, 0.0, ds);
     s += ds;
   }

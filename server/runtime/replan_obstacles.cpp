@@ -72,6 +72,25 @@ void markDiscs(OccupancyGrid& grid, const std::vector<Vec2>& centres, double rad
   }
 }
 
+int freeFootprint(OccupancyGrid& grid, const FootprintBox& footprint, const Pose2& pose, double grow) {
+  const GridGeometry& g = grid.geometry;
+  const KeepClear inside(footprint, {pose}, grow);
+  const double reach = (std::max({-footprint.x_min, footprint.x_max, footprint.half_width}) + grow) * std::sqrt(2.0) + g.resolution;
+  const int m = static_cast<int>(std::ceil(reach / g.resolution));
+  const int c0 = g.col(pose.x), r0 = g.row(pose.y);
+  int freed = 0;
+  for (int r = r0 - m; r <= r0 + m; ++r)
+    for (int c = c0 - m; c <= c0 + m; ++c) {
+      if (!g.contains(c, r)) continue;
+      auto& cell = grid.cells[g.index(c, r)];
+      if (cell != OccupancyGrid::kFree && inside(g.cellCentre(c, r))) {  // occupied or unknown
+        cell = OccupancyGrid::kFree;
+        ++freed;
+      }
+    }
+  return freed;
+}
+
 OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector<ScanAt>& scans,
                                   const FootprintBox& footprint, const std::vector<Pose2>& keep_clear,
                                   const RecentObstacleOptions& o, const DistanceField* stored_field) {

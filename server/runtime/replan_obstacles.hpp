@@ -73,4 +73,9 @@ OccupancyGrid withRecentObstacles(const OccupancyGrid& stored, const std::vector
 void markDiscs(OccupancyGrid& grid, const std::vector<Vec2>& centres, double radius, const FootprintBox& footprint,
                const std::vector<Pose2>& keep_clear, double clear_grow_m);
 
+// Frees the occupied (and unknown) cells of `grid` whose centre lies inside the footprint box at `pose` (R, map
+// frame) grown by `grow` (m); returns how many it freed. The car stands there: such cells are a map or
+// localisation error.
+int freeFootprint(OccupancyGrid& grid, const FootprintBox& footprint, const Pose2& pose, double grow = 0.0);
+
 }  // namespace bisnav

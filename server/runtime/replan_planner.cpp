@@ -26,6 +26,28 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
                          const PlannerOptions& options, const ReplanPolicy& policy, int remembered_tracks) {
   ReplanOutcome out;
   const FootprintBox box = FootprintBox::of(model->params().footprint);
+  // The car stands where it stands: stored cells under its footprint at the start are a map or
+  // localisation error (the estimate a few cm into a parked car's mapped cells). With them every attempt
+  // was INVALID_START, whatever the margins, and the car held for good (uni_examples seed 16, session 16:
+  // nose-in at a parked row from t = 49 s, 62 replans, none valid). They are freed for the replan, with
+  // the reach of the planner's disc cover beyond the box (FootprintChecker: discs of radius max(0.05 m,
+  // one cell) on the outline) and half a cell; every other cell stays, so the way out keeps clear of the
+  // rest of the parked car.
+  OccupancyGrid stored_here;
+  DistanceField field_here;
+  const OccupancyGrid* st = &stored;
+  const DistanceField* sf = &stored_field;
+  {
+    OccupancyGrid g = stored;
+    const double grow = std::max(0.05, g.geometry.resolution) + 0.5 * g.geometry.resolution;
+    if (freeFootprint(g, box, Pose2{request.start.x, request.start.y, request.start.theta}, grow) > 0) {
+      stored_here = std::move(g);
+      field_here = buildDistanceField(stored_here);
+      st = &stored_here;
+      sf = &field_here;
+      out.freed_start = true;
+    }
+  }
   const std::vector<Pose2> keep_clear{Pose2{request.start.x, request.start.y, request.start.theta}, request.goal};
   const auto attempt = [&](const std::shared_ptr<const DistanceField>& field, const PlannerOptions& po, double margin) {
     PlanResult r = Planner(model, field, po).plan(request);
@@ -50,7 +72,7 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   if (!policy.crowd.empty()) {
     RecentObstacleOptions ro = policy.obstacles;
     ro.live_margin_m = full;
-    OccupancyGrid grid = withRecentObstacles(stored, scans, box, keep_clear, ro, &stored_field);
+    OccupancyGrid grid = withRecentObstacles(*st, scans, box, keep_clear, ro, sf);
     markDiscs(grid, policy.crowd, policy.crowd_radius_m, box, keep_clear, ro.clear_grow_m);
     field = std::make_shared<const DistanceField>(buildDistanceField(grid));
     PlannerOptions wide = options;  // a way round a crowd is often a loop round a row (see forward_search_iterations)
@@ -100,7 +122,7 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
         RecentObstacleOptions ro = policy.obstacles;
         ro.live_margin_m = margin;
         fields[i] = std::make_shared<const DistanceField>(
-            buildDistanceField(withRecentObstacles(stored, scans, box, keep_clear, ro, &stored_field)));
+            buildDistanceField(withRecentObstacles(*st, scans, box, keep_clear, ro, sf)));
       }
       field = fields[i];
       // The no-safety-margin retry only once the people are kept at 0 (the last margin).
@@ -122,7 +144,7 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
     // ahead: students001 seed 1, every forward attempt NO_PATH / INVALID_START): forward-only on the
     // stored map alone. The people move; the avoidance, the governor and the creep handle them on the way,
     // while a plan that starts in reverse could not move at all under the gate.
-    const auto stored_only = std::make_shared<const DistanceField>(stored_field);
+    const auto stored_only = std::make_shared<const DistanceField>(*sf);
     PlannerOptions fs = fo;
     fs.search_iterations = std::max(fo.search_iterations, policy.forward_search_iterations);
     out.result = attemptFromHere(stored_only, fs, -1.0);

@@ -94,6 +94,7 @@ struct ReplanOutcome {
   bool stored_only = false;        // result is the forward_first plan on the stored map alone
   bool crowd_detour = false;       // planned round policy.crowd
   bool short_reverse = false;      // result is the people_reverse_factor plan (backs out at most max_reverse_m)
+  bool freed_start = false;        // the stored map had cells under the car's footprint at the start: freed for the replan
   std::vector<ReplanAttempt> attempts;  // in order
 };
 

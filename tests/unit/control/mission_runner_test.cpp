@@ -595,6 +595,37 @@ TEST(MissionRunner, TheReverseSweepFollowsTheArcWhereTheRearRaysLookStraightBack
   EXPECT_TRUE(std::isinf(sweptStaticClearance(*rig.m, car, 0.35, 1, outline, f, hit, 4.0)));
 }
 
+TEST(MissionRunner, AReverseSweepLeavesTheMappedCellsTheNoseStartsIn) {
+  // A wall across the way whose mapped cells reach 0.02 m past the front bumper (x 1.55): the estimate a
+  // few cm into a parked car's cells, the car nose-in at it. Backing out moves the nose away: the sweep
+  // is free; driving on goes deeper: 0. Before session 16 every outline point within hit_m at the start
+  // ended the sweep at 0 in both directions, and the car held (uni_examples seed 16).
+  Rig rig;
+  OccupancyGrid g;
+  g.geometry.origin = Vec2(-10.0, -10.0);
+  g.geometry.resolution = 0.05;
+  g.geometry.width = g.geometry.height = 400;
+  g.cells.assign(g.geometry.cells(), OccupancyGrid::kFree);
+  for (int r = 0; r < g.geometry.height; ++r)
+    for (int c = 0; c < g.geometry.width; ++c)
+      if (g.geometry.cellCentre(c, r).x() >= 1.53) g.cells[g.geometry.index(c, r)] = OccupancyGrid::kOccupied;
+  const DistanceField f = buildDistanceField(g);
+  const std::vector<Vec2> outline = footprintOutline(rig.m->params().footprint, 0.2);
+  const VehicleState car{0.0, 0.0, 0.0, 0.0, 0.0};
+  const double hit = BlindZoneOptions{}.static_hit_m;
+  EXPECT_TRUE(std::isinf(sweptStaticClearance(*rig.m, car, 0.0, -1, outline, f, hit, 4.0)));
+  EXPECT_TRUE(std::isinf(sweptStaticClearance(*rig.m, car, 0.3, -1, outline, f, hit, 4.0)));  // backing out turning
+  EXPECT_LE(sweptStaticClearance(*rig.m, car, 0.0, 1, outline, f, hit, 4.0), hit + 1e-9);  // deeper within one check step
+  // A second wall 1.0 m behind the rear bumper still ends the reverse sweep there.
+  for (int r = 0; r < g.geometry.height; ++r)
+    for (int c = 0; c < g.geometry.width; ++c)
+      if (g.geometry.cellCentre(c, r).x() <= -1.35) g.cells[g.geometry.index(c, r)] = OccupancyGrid::kOccupied;
+  const DistanceField f2 = buildDistanceField(g);
+  const double back = sweptStaticClearance(*rig.m, car, 0.0, -1, outline, f2, hit, 4.0);
+  EXPECT_GT(back, 0.8);
+  EXPECT_LT(back, 1.0);
+}
+
 TEST(MissionRunner, NoHeapAllocationInTheTickAfterStartUp) {
   Rig rig;
   rig.truth = test::stateAtFlat(*rig.m, Vec2(0.0, 0.1), 0.0, 0.0, 0.0);

@@ -188,6 +188,35 @@ TEST(ReplanPlanner, WithTheNoseAtAWallAmongPeopleTheCarBacksOutAFewMetresInstead
   EXPECT_GT(straight.reverse_m, 10.0);
 }
 
+TEST(ReplanPlanner, AStartWhoseNoseIsInTheStoredMapsCellsIsPlannedFromWhereTheCarStands) {
+  // Open ground, a wall across the field, the car's front bumper 0.04 m INTO the wall's mapped cells (the
+  // estimate a few cm into a parked car's mapped cells), the goal 20 m behind. The car stands there, so
+  // those cells are a map or localisation error: freed for the replan, the plan backs out. Without that
+  // every attempt was INVALID_START, whatever the margins (session 16, uni_examples seed 16: 62 replans).
+  const auto model = test::cycab();
+  const double front = FootprintBox::of(model->params().footprint).x_max;
+  const test::PlanningWorld w = openGround(60.0, 40.0, Vec2(40.0, 20.0), Vec2(20.0, 20.0), 40.0 + front - 0.04);
+  const ReplanOutcome out = planReplan(model, w.stored, w.field, {}, w.req, options(), ReplanPolicy{}, 0);
+  ASSERT_EQ(out.result.status, PlanStatus::kExact) << out.result.message;
+  EXPECT_TRUE(out.freed_start);
+  EXPECT_EQ(out.result.trajectory.samples.front().direction, -1);  // backs out of the wall first
+  // The same car 1.1 m back from the wall: nothing under it, nothing freed.
+  const test::PlanningWorld clear = openGround(60.0, 40.0, Vec2(40.0, 20.0), Vec2(20.0, 20.0), 40.0 + front + 1.1);
+  const ReplanOutcome normal = planReplan(model, clear.stored, clear.field, {}, clear.req, options(), ReplanPolicy{}, 0);
+  ASSERT_EQ(normal.result.status, PlanStatus::kExact) << normal.result.message;
+  EXPECT_FALSE(normal.freed_start);
+}
+
+TEST(ReplanObstacles, FreeFootprintFreesOnlyTheCellsUnderTheGrownBox) {
+  OccupancyGrid g = grid(10.0, 10.0, 0.1, OccupancyGrid::kOccupied);
+  const FootprintBox box{-0.35, 1.55, 0.6};
+  const int freed = freeFootprint(g, box, Pose2{5.0, 5.0, 0.0}, 0.1);
+  EXPECT_NEAR(freed, (1.9 + 0.2) * (1.2 + 0.2) / 0.01, 60.0);  // about the grown box's cells
+  EXPECT_EQ(g.at(g.geometry.col(5.5), g.geometry.row(5.0)), OccupancyGrid::kFree);  // inside
+  EXPECT_EQ(g.at(g.geometry.col(5.5), g.geometry.row(5.85)), OccupancyGrid::kOccupied);  // 0.25 m beside it
+  EXPECT_EQ(g.at(g.geometry.col(7.0), g.geometry.row(5.0)), OccupancyGrid::kOccupied);  // 0.35 m ahead of it
+}
+
 TEST(ReplanPlanner, ForwardFirstPlansForwardWhileTheReverseGateHolds) {
   // Open ground, goal 4 m straight behind the car facing the same way: the plan of least cost backs up
   // 4 m (within max_reverse_m, so kept); while the runner's reverse gate holds reverse (people near out
