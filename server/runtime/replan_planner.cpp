@@ -29,15 +29,18 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   // The car stands where it stands: stored cells under its footprint at the start are a map or
   // localisation error (the estimate a few cm into a parked car's mapped cells). With them every attempt
   // was INVALID_START, whatever the margins, and the car held for good (uni_examples seed 16, session 16:
-  // nose-in at a parked row from t = 49 s, 62 replans, none valid). They are freed for the replan, with
-  // the reach of the planner's disc cover beyond the box (FootprintChecker: discs of radius max(0.05 m,
-  // one cell) on the outline) and half a cell; every other cell stays, so the way out keeps clear of the
-  // rest of the parked car.
+  // nose-in at a parked row from t = 49 s, 62 replans, none valid). Only then (the footprint's clearance
+  // on the stored map below 0) they are freed for the replan, with the reach of the planner's disc cover
+  // beyond the box (FootprintChecker: discs of radius max(0.05 m, one cell) on the outline) and half a
+  // cell; every other cell stays, so the way out keeps clear of the rest of the parked car. A car merely
+  // near a parked car (clearance >= 0) keeps every cell: freed cells beside the start would let a path
+  // cut through a corner there.
   OccupancyGrid stored_here;
   DistanceField field_here;
   const OccupancyGrid* st = &stored;
   const DistanceField* sf = &stored_field;
-  {
+  const std::shared_ptr<const DistanceField> stored_view(std::shared_ptr<const DistanceField>{}, &stored_field);
+  if (FootprintChecker(model, stored_view).clearance(Pose2{request.start.x, request.start.y, request.start.theta}) < 0.0) {
     OccupancyGrid g = stored;
     const double grow = std::max(0.05, g.geometry.resolution) + 0.5 * g.geometry.resolution;
     if (freeFootprint(g, box, Pose2{request.start.x, request.start.y, request.start.theta}, grow) > 0) {

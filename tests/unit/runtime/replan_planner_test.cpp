@@ -205,6 +205,11 @@ TEST(ReplanPlanner, AStartWhoseNoseIsInTheStoredMapsCellsIsPlannedFromWhereTheCa
   const ReplanOutcome normal = planReplan(model, clear.stored, clear.field, {}, clear.req, options(), ReplanPolicy{}, 0);
   ASSERT_EQ(normal.result.status, PlanStatus::kExact) << normal.result.message;
   EXPECT_FALSE(normal.freed_start);
+  // 0.12 m back from the wall (inside the safety margin, not in collision): nothing freed either, the
+  // usual no-safety-margin retry leaves from there.
+  const test::PlanningWorld near = openGround(60.0, 40.0, Vec2(40.0, 20.0), Vec2(20.0, 20.0), 40.0 + front + 0.12);
+  const ReplanOutcome close = planReplan(model, near.stored, near.field, {}, near.req, options(), ReplanPolicy{}, 0);
+  EXPECT_FALSE(close.freed_start);
 }
 
 TEST(ReplanObstacles, FreeFootprintFreesOnlyTheCellsUnderTheGrownBox) {
