@@ -40,10 +40,10 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
   const OccupancyGrid* st = &stored;
   const DistanceField* sf = &stored_field;
   const std::shared_ptr<const DistanceField> stored_view(std::shared_ptr<const DistanceField>{}, &stored_field);
-  if (FootprintChecker(model, stored_view).clearance(Pose2{request.start.x, request.start.y, request.start.theta}) < 0.0) {
+  if (FootprintChecker(model, stored_view).clearance(request.start.pose()) < 0.0) {
     OccupancyGrid g = stored;
     const double grow = std::max(0.05, g.geometry.resolution) + 0.5 * g.geometry.resolution;
-    if (freeFootprint(g, box, Pose2{request.start.x, request.start.y, request.start.theta}, grow) > 0) {
+    if (freeFootprint(g, box, request.start.pose(), grow) > 0) {
       stored_here = std::move(g);
       field_here = buildDistanceField(stored_here);
       st = &stored_here;
@@ -51,7 +51,7 @@ ReplanOutcome planReplan(const std::shared_ptr<const VehicleModel>& model, const
       out.freed_start = true;
     }
   }
-  const std::vector<Pose2> keep_clear{Pose2{request.start.x, request.start.y, request.start.theta}, request.goal};
+  const std::vector<Pose2> keep_clear{request.start.pose(), request.goal};
   const auto attempt = [&](const std::shared_ptr<const DistanceField>& field, const PlannerOptions& po, double margin) {
     PlanResult r = Planner(model, field, po).plan(request);
     out.attempts.push_back({margin, po.safety_margin_m, !po.allow_reverse, r.status, r.message, margin < 0.0,

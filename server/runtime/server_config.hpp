@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "navigation/avoidance/blind_zone_guard.hpp"
 #include "navigation/control/replan_monitor.hpp"
 #include "navigation/core/result.hpp"
 
@@ -52,7 +53,7 @@ struct ServerConfig {
   bool static_relief = true;
   bool crowd_detour = true;  // control.crowd_detour: replan round a crowd filling the path ahead (crowd_detour.hpp)
   bool crowd_creep = true;   // control.crowd_creep: creep forward among people when the sweep is free (crowd_creep.hpp)
-  double crowd_reverse_speed = 0.3;  // control.crowd_reverse_speed: m/s, blind reverse cap among people (blind_zone_guard.hpp; 0 = none)
+  double crowd_reverse_speed = BlindZoneOptions{}.crowd_reverse_speed;  // control.crowd_reverse_speed: m/s, blind reverse cap among people (blind_zone_guard.hpp; 0 = none)
   int control_rt_priority = 10;  // SCHED_FIFO priority of the control thread; 0 = normal scheduling
   int io_nice = 5;               // nice of the networking (io) and auth threads when the control thread is not SCHED_FIFO
   int planner_nice = 10;         // nice of the planner worker

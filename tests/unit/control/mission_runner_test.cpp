@@ -109,6 +109,27 @@ Trajectory straightPlan(const VehicleModel& m, double length_abs, double v, int 
   return tr;
 }
 
+// Marks occupied every cell of `g` whose centre satisfies `occupied` (map frame).
+template <class Occupied>
+void markWhere(OccupancyGrid& g, Occupied occupied) {
+  for (int r = 0; r < g.geometry.height; ++r)
+    for (int c = 0; c < g.geometry.width; ++c)
+      if (occupied(g.geometry.cellCentre(c, r))) g.cells[g.geometry.index(c, r)] = OccupancyGrid::kOccupied;
+}
+
+// A free grid of width x height cells of `resolution` m from `origin`, with markWhere(occupied).
+template <class Occupied>
+OccupancyGrid gridWhere(const Vec2& origin, double resolution, int width, int height, Occupied occupied) {
+  OccupancyGrid g;
+  g.geometry.origin = origin;
+  g.geometry.resolution = resolution;
+  g.geometry.width = width;
+  g.geometry.height = height;
+  g.cells.assign(g.geometry.cells(), OccupancyGrid::kFree);
+  markWhere(g, occupied);
+  return g;
+}
+
 MissionRunnerOptions optionsTo(double x) {
   MissionRunnerOptions o;
   o.goal = Pose2{x - 0.6, 0.0, 0.0};  // R is L/2 behind H
@@ -362,18 +383,9 @@ FollowResult followAWalker(bool creep, double walk_speed, double side_y, const F
   MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock);
   runner.setPrediction(setup.prediction);
   // An empty static map (the creep and the side check need it: tracks are then unmapped returns only).
-  OccupancyGrid empty;
-  empty.geometry.origin = Vec2(-10.0, -10.0);
-  empty.geometry.resolution = 0.1;
-  empty.geometry.width = 800;
-  empty.geometry.height = 200;
-  empty.cells.assign(empty.geometry.cells(), OccupancyGrid::kFree);
-  for (int r = 0; r < empty.geometry.height; ++r)
-    for (int c = 0; c < empty.geometry.width; ++c) {
-      const Vec2 p = empty.geometry.cellCentre(c, r);
-      if (p.x() >= setup.stored_box_x && p.x() <= setup.stored_box_x + 0.3 && std::fabs(p.y()) <= 0.8)
-        empty.cells[empty.geometry.index(c, r)] = OccupancyGrid::kOccupied;
-    }
+  const OccupancyGrid empty = gridWhere(Vec2(-10.0, -10.0), 0.1, 800, 200, [&](const Vec2& p) {
+    return p.x() >= setup.stored_box_x && p.x() <= setup.stored_box_x + 0.3 && std::fabs(p.y()) <= 0.8;
+  });
   runner.setStaticMap(std::make_shared<const DistanceField>(buildDistanceField(empty)));
   runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 40.0, 1.5)));
   FollowResult r;
@@ -469,12 +481,7 @@ double reverseAwayFromAWalker(bool walker, double crowd_reverse_speed, bool rear
   auto opt = optionsTo(-10.0);
   opt.blind_zone.crowd_reverse_speed = crowd_reverse_speed;
   MissionRunner runner(rig.m, std::make_unique<OdometryLocaliser>(Pose2{}), opt, rig.clock);
-  OccupancyGrid empty;
-  empty.geometry.origin = Vec2(-20.0, -10.0);
-  empty.geometry.resolution = 0.1;
-  empty.geometry.width = 400;
-  empty.geometry.height = 200;
-  empty.cells.assign(empty.geometry.cells(), OccupancyGrid::kFree);
+  const OccupancyGrid empty = gridWhere(Vec2(-20.0, -10.0), 0.1, 400, 200, [](const Vec2&) { return false; });
   runner.setStaticMap(std::make_shared<const DistanceField>(buildDistanceField(empty)));
   runner.offerTrajectory(std::make_shared<Trajectory>(straightPlan(*rig.m, 10.0, 1.0, -1)));
   double v_max = 0.0;
@@ -558,16 +565,9 @@ TEST(MissionRunner, TheReverseSweepFollowsTheArcWhereTheRearRaysLookStraightBack
   // |y| <= 0.6): straight back it is never in the way, reversing with the wheels turned left the rear
   // swings left into it (the rear axle counter-steers).
   Rig rig;
-  OccupancyGrid g;
-  g.geometry.origin = Vec2(-10.0, -10.0);
-  g.geometry.resolution = 0.05;
-  g.geometry.width = g.geometry.height = 400;
-  g.cells.assign(g.geometry.cells(), OccupancyGrid::kFree);
-  for (int r = 0; r < g.geometry.height; ++r)
-    for (int c = 0; c < g.geometry.width; ++c) {
-      const Vec2 p = g.geometry.cellCentre(c, r);
-      if (p.x() >= -3.0 && p.x() <= -0.5 && p.y() >= 0.75 && p.y() <= 2.5) g.cells[g.geometry.index(c, r)] = OccupancyGrid::kOccupied;
-    }
+  const OccupancyGrid g = gridWhere(Vec2(-10.0, -10.0), 0.05, 400, 400, [](const Vec2& p) {
+    return p.x() >= -3.0 && p.x() <= -0.5 && p.y() >= 0.75 && p.y() <= 2.5;
+  });
   const DistanceField f = buildDistanceField(g);
   const std::vector<Vec2> outline = footprintOutline(rig.m->params().footprint, 0.2);
   ASSERT_GE(outline.size(), 4u);
@@ -601,14 +601,7 @@ TEST(MissionRunner, AReverseSweepLeavesTheMappedCellsTheNoseStartsIn) {
   // is free; driving on goes deeper: 0. Before session 16 every outline point within hit_m at the start
   // ended the sweep at 0 in both directions, and the car held (uni_examples seed 16).
   Rig rig;
-  OccupancyGrid g;
-  g.geometry.origin = Vec2(-10.0, -10.0);
-  g.geometry.resolution = 0.05;
-  g.geometry.width = g.geometry.height = 400;
-  g.cells.assign(g.geometry.cells(), OccupancyGrid::kFree);
-  for (int r = 0; r < g.geometry.height; ++r)
-    for (int c = 0; c < g.geometry.width; ++c)
-      if (g.geometry.cellCentre(c, r).x() >= 1.53) g.cells[g.geometry.index(c, r)] = OccupancyGrid::kOccupied;
+  OccupancyGrid g = gridWhere(Vec2(-10.0, -10.0), 0.05, 400, 400, [](const Vec2& p) { return p.x() >= 1.53; });
   const DistanceField f = buildDistanceField(g);
   const std::vector<Vec2> outline = footprintOutline(rig.m->params().footprint, 0.2);
   const VehicleState car{0.0, 0.0, 0.0, 0.0, 0.0};
@@ -617,9 +610,7 @@ TEST(MissionRunner, AReverseSweepLeavesTheMappedCellsTheNoseStartsIn) {
   EXPECT_TRUE(std::isinf(sweptStaticClearance(*rig.m, car, 0.3, -1, outline, f, hit, 4.0)));  // backing out turning
   EXPECT_LE(sweptStaticClearance(*rig.m, car, 0.0, 1, outline, f, hit, 4.0), hit + 1e-9);  // deeper within one check step
   // A second wall 1.0 m behind the rear bumper still ends the reverse sweep there.
-  for (int r = 0; r < g.geometry.height; ++r)
-    for (int c = 0; c < g.geometry.width; ++c)
-      if (g.geometry.cellCentre(c, r).x() <= -1.35) g.cells[g.geometry.index(c, r)] = OccupancyGrid::kOccupied;
+  markWhere(g, [](const Vec2& p) { return p.x() <= -1.35; });
   const DistanceField f2 = buildDistanceField(g);
   const double back = sweptStaticClearance(*rig.m, car, 0.0, -1, outline, f2, hit, 4.0);
   EXPECT_GT(back, 0.8);
