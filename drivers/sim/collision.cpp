@@ -107,6 +107,7 @@ void CollisionMonitor::update(double t, const std::vector<Vec2>& footprint, doub
         it->second.last = p.position;
       }
       if (appears) {
+        it->second.observed = -1.0;
         it->second.appeared_distance = std::max(0.0, polygonCircleDistance(footprint, p.position, p.radius));
         it->second.appeared_speed = std::abs(car_speed);
       }
@@ -136,6 +137,8 @@ void CollisionMonitor::update(double t, const std::vector<Vec2>& footprint, doub
         ev.pedestrian_present_s = t - sn.appeared;
         ev.appeared_distance_m = sn.appeared_distance;
         ev.appeared_car_speed = sn.appeared_speed;
+        ev.observed_before_s = sn.observed >= 0.0 ? t - sn.observed : -1.0;
+        if (ev.at_fault && sn.observed < 0.0) ++ped_fault_unseen_;
         if (stopping_decel_ > 0.0) {
           const double va = sn.appeared_speed;
           ev.within_stopping = sn.appeared_distance <= va * va / (2.0 * stopping_decel_) &&
@@ -154,6 +157,13 @@ void CollisionMonitor::update(double t, const std::vector<Vec2>& footprint, doub
   events_.insert(events_.end(), new_events_.begin(), new_events_.end());
   prev_footprint_ = footprint;
   prev_t_ = t;
+}
+
+void CollisionMonitor::markObserved(const std::vector<int>& ids, double t) {
+  for (const int id : ids) {
+    const auto it = seen_.find(id);
+    if (it != seen_.end()) it->second.observed = std::max(it->second.observed, t);
+  }
 }
 
 }  // namespace bisnav::sim

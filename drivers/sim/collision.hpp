@@ -47,6 +47,9 @@ struct CollisionEvent {
   double appeared_distance_m = -1.0;
   double appeared_car_speed = 0.0;
   bool within_stopping = false;
+  // Pedestrians: s since a laser beam last returned from him (since he (re)appeared; markObserved), -1 =
+  // never (see pedestrianAtFaultUnseen).
+  double observed_before_s = -1.0;
 };
 
 // Contact geometry of a pedestrian circle and the car footprint: nearest boundary point and the
@@ -97,6 +100,13 @@ class CollisionMonitor {
   // a = setStoppingDecel (the vehicle's a_max: the drive saturates there); 0 = off (count 0).
   int pedestrianAtFaultWithinStopping() const { return ped_fault_stopping_; }
   void setStoppingDecel(double a) { stopping_decel_ = a; }
+  // Diagnosis (session 17), not a different rule: at-fault contacts with a pedestrian from whom no beam of
+  // any of the car's lasers returned between his (re)appearance and the contact (ground truth: the
+  // simulated lasers report whom they hit, markObserved). Nothing the car senses ever showed him: a
+  // replayed walker who materialised behind the car and caught up with its side, say.
+  int pedestrianAtFaultUnseen() const { return ped_fault_unseen_; }
+  // The pedestrians a laser's beams returned from in a scan at time t (after the update() of that tick).
+  void markObserved(const std::vector<int>& ids, double t);
   // Minimum clearances so far; negative = never within the search range.
   double minPedestrianClearance() const { return min_ped_; }
   double minStaticClearance() const { return min_static_; }
@@ -109,13 +119,14 @@ class CollisionMonitor {
   std::set<std::pair<int, int>> static_contacts_;  // (cylinder?1:0, index)
   std::set<int> ped_contacts_;
   int static_count_ = 0, static_fault_ = 0, ped_count_ = 0, ped_fault_ = 0, ped_moving_ = 0, ped_fault_fresh_ = 0;
-  int ped_fault_stopping_ = 0;
+  int ped_fault_stopping_ = 0, ped_fault_unseen_ = 0;
   double stopping_decel_ = 0.0;
   double fresh_s_ = 2.0;
   struct Seen {
     double appeared = 0.0, last_t = 0.0;
     Vec2 last = Vec2::Zero();
     double appeared_distance = -1.0, appeared_speed = 0.0;  // at (re)appearance: to the footprint (m), car |v_F|
+    double observed = -1.0;  // last laser return from him since the (re)appearance, -1 = none
   };
   std::map<int, Seen> seen_;  // per pedestrian id: when it (re)appeared
   double min_ped_ = -1.0, min_static_ = -1.0;

@@ -24,11 +24,16 @@ double SimLaser::sweepTime() const {
 
 namespace {
 
-// Nearest pedestrian hit along a ray (candidates prefiltered), or kNoHit.
-double castPedestrians(const Vec2& o, const Vec2& d, const std::vector<const Pedestrian*>& cands, double best) {
+// Nearest pedestrian hit along a ray (candidates prefiltered) nearer than `best`, or `best`; *who = that
+// pedestrian (unchanged when none is nearer).
+double castPedestrians(const Vec2& o, const Vec2& d, const std::vector<const Pedestrian*>& cands, double best,
+                       const Pedestrian** who = nullptr) {
   for (const Pedestrian* p : cands) {
     const double t = rayCircle(o, d, p->position, p->radius);
-    if (t < best) best = t;
+    if (t < best) {
+      best = t;
+      if (who) *who = p;
+    }
   }
   return best;
 }
@@ -65,8 +70,9 @@ void SimLaser::castExact(const Pose2& map_from_laser, const World& world, const 
 }
 
 LaserScan SimLaser::scan(double stamp, const std::function<Pose2(double)>& map_from_vehicle_at, const World& world,
-                         const std::vector<Pedestrian>& pedestrians) {
+                         const std::vector<Pedestrian>& pedestrians, std::vector<int>* hit_pedestrians) {
   LaserScan out;
+  if (hit_pedestrians) hit_pedestrians->clear();
   const std::size_t n = dirs_laser_.size();
   out.stamp = stamp;
   out.scan_time = sweepTime();
@@ -90,11 +96,14 @@ LaserScan SimLaser::scan(double stamp, const std::function<Pose2(double)>& map_f
     const Vec2 d(c * dl.x() - s * dl.y(), s * dl.x() + c * dl.y());
     const Vec2 o = ml.translation();
     const RayHit h = world.castRay(o, d, cfg_.range_max);
-    const double tp = castPedestrians(o, d, cands, h.range);
+    const Pedestrian* who = nullptr;
+    const double tp = castPedestrians(o, d, cands, h.range, &who);
     double r, refl;
     if (tp < h.range) {
       r = tp;
       refl = cfg_.pedestrian_reflectivity;
+      if (hit_pedestrians && who && std::find(hit_pedestrians->begin(), hit_pedestrians->end(), who->id) == hit_pedestrians->end())
+        hit_pedestrians->push_back(who->id);
     } else if (h.hit) {
       r = h.range;
       refl = h.reflectivity;

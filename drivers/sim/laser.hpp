@@ -52,9 +52,11 @@ class SimLaser {
   double sweepTime() const;
 
   // One scan starting at `stamp`. map_from_vehicle_at(t) gives the vehicle pose at time t in
-  // [stamp, stamp + sweepTime()] (only called at `stamp` without motion distortion).
+  // [stamp, stamp + sweepTime()] (only called at `stamp` without motion distortion). hit_pedestrians
+  // (optional, ground truth for the collision diagnosis): cleared, then the id of every pedestrian that
+  // returned at least one beam, once each.
   LaserScan scan(double stamp, const std::function<Pose2(double)>& map_from_vehicle_at, const World& world,
-                 const std::vector<Pedestrian>& pedestrians);
+                 const std::vector<Pedestrian>& pedestrians, std::vector<int>* hit_pedestrians = nullptr);
 
   // Noise-free ranges and reflectivities for one laser pose (benchmarks, tests).
   void castExact(const Pose2& map_from_laser, const World& world, const std::vector<Pedestrian>& pedestrians,

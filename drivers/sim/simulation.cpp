@@ -95,7 +95,9 @@ void Simulation::produceScans(SimLaser& laser, std::uint64_t* next, std::vector<
   const double sweep = laser.sweepTime();
   while (static_cast<double>(*next) * period + sweep <= t_ + 1e-9) {
     const double stamp = static_cast<double>(*next) * period;
-    out->push_back(std::make_shared<LaserScan>(laser.scan(stamp, [this](double tt) { return poseAt(tt); }, *world_, peds_)));
+    out->push_back(
+        std::make_shared<LaserScan>(laser.scan(stamp, [this](double tt) { return poseAt(tt); }, *world_, peds_, &scan_hits_)));
+    collisions_.markObserved(scan_hits_, t_);  // ground truth for the unseen-contact diagnosis
     ++*next;
   }
 }

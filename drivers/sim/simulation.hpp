@@ -99,6 +99,7 @@ class Simulation {
   std::uint64_t next_rear_scan_ = 0;
   // Every scan of `laser` whose sweep has ended by t_, from index *next on, appended to *out.
   void produceScans(SimLaser& laser, std::uint64_t* next, std::vector<std::shared_ptr<const LaserScan>>* out);
+  std::vector<int> scan_hits_;  // the pedestrians the last scan's beams returned from (collision diagnosis)
   double distance_ = 0.0;
 };
 

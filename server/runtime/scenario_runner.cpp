@@ -173,6 +173,7 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
                           {"appeared_distance_m", r4(e.appeared_distance_m)},
                           {"appeared_car_speed", r4(e.appeared_car_speed)},
                           {"within_stopping", e.within_stopping},
+                          {"observed_before_s", r4(e.observed_before_s)},
                           {"pedestrian_closing_speed", r4(e.pedestrian_closing_speed)},
                           {"contact", {r4(e.contact_point.x()), r4(e.contact_point.y())}},
                           {"normal", {r4(e.normal.x()), r4(e.normal.y())}}};
@@ -208,7 +209,8 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
                      {"pedestrian_at_fault", col.pedestrianAtFault()},
                      {"pedestrian_while_moving", col.pedestrianWhileMoving()},
                      {"pedestrian_at_fault_fresh", col.pedestrianAtFaultFresh()},
-                     {"pedestrian_at_fault_within_stopping", col.pedestrianAtFaultWithinStopping()}};
+                     {"pedestrian_at_fault_within_stopping", col.pedestrianAtFaultWithinStopping()},
+                     {"pedestrian_at_fault_unseen", col.pedestrianAtFaultUnseen()}};
   auto clr = [](double v) { return v < 0.0 ? nlohmann::json(nullptr) : nlohmann::json(v); };
   m["min_clearance_m"] = {{"pedestrian", clr(col.minPedestrianClearance())}, {"static", clr(col.minStaticClearance())}};
   m["pedestrian_spawns_left_out"] = simulation.spawnsLeftOut();

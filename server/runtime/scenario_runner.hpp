@@ -6,7 +6,7 @@
 //
 // Metrics (always present): sim_time_s, wall_time_s, realtime_factor, ticks, scans, distance_m,
 // collisions {static, static_at_fault, pedestrian, pedestrian_at_fault, pedestrian_while_moving,
-// pedestrian_at_fault_fresh, pedestrian_at_fault_within_stopping (diagnoses: collision.hpp)}, min_clearance_m {pedestrian, static}
+// pedestrian_at_fault_fresh, pedestrian_at_fault_within_stopping, pedestrian_at_fault_unseen (diagnoses: collision.hpp)}, min_clearance_m {pedestrian, static}
 // (null when nothing was in range), seed, end_reason ("driver_finished" | "time_limit" |
 // "collision"), odometry_drift_m, cpu_time_s, realtime_factor_cpu (sim time / process CPU time);
 // then the driver's own metrics (addMetrics). wall_time_s, realtime_factor, cpu_time_s and

@@ -260,6 +260,40 @@ TEST(SimCollision, AtFaultWithAPedestrianWhoJustAppearedIsCountedAsFresh) {
   EXPECT_LT(fresh.events()[0].pedestrian_present_s, 0.5);
 }
 
+TEST(SimCollision, AtFaultWithAPedestrianNoBeamReturnedFromSinceHeAppearedIsCountedAsUnseen) {
+  WorldSpec s;
+  auto w = World::create(s);
+  ASSERT_TRUE(w.ok());
+  Pedestrian p;
+  p.id = 7;
+  // The car's front (x + 1) reaches his disc at t = 3.75-3.8 s; a laser return at `seen_at` (< 0: none);
+  // `jump_at` > 0: he reappears there (a replay restarting: a 3 m jump and back).
+  auto run = [&](double seen_at, double jump_at) {
+    CollisionMonitor mon;
+    for (int k = 0; k <= 40; ++k) {
+      const double t = 0.1 * k;
+      p.position = jump_at > 0.0 && std::fabs(t - jump_at) < 0.05 ? Vec2(8.0, 3.0) : Vec2(5.0, 0.0);
+      mon.update(t, carAt(t, 0.0), 1.0, **w, {p});
+      if (seen_at >= 0.0 && std::fabs(t - seen_at) < 0.05) mon.markObserved({3, 7}, t);
+    }
+    return mon;
+  };
+  const CollisionMonitor never = run(-1.0, 0.0);
+  EXPECT_EQ(never.pedestrianAtFault(), 1);
+  EXPECT_EQ(never.pedestrianAtFaultUnseen(), 1);
+  ASSERT_EQ(never.events().size(), 1u);
+  EXPECT_EQ(never.events()[0].observed_before_s, -1.0);
+  const CollisionMonitor seen = run(1.0, 0.0);
+  EXPECT_EQ(seen.pedestrianAtFault(), 1);
+  EXPECT_EQ(seen.pedestrianAtFaultUnseen(), 0);
+  EXPECT_NEAR(seen.events()[0].observed_before_s, 2.8, 0.06);
+  // Seen at 1 s, then (re)appeared at 2.1 s: the sighting was of his former appearance.
+  const CollisionMonitor again = run(1.0, 2.0);
+  EXPECT_EQ(again.pedestrianAtFault(), 1);
+  EXPECT_EQ(again.pedestrianAtFaultUnseen(), 1);
+  EXPECT_EQ(again.pedestrianAtFaultFresh(), 1);
+}
+
 TEST(SimCollision, AtFaultInsideTheStoppingEnvelopeIsCountedAsWithinStopping) {
   WorldSpec s;
   auto w = World::create(s);

@@ -2,6 +2,7 @@
 // and the grid index against a brute-force caster on random rays.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -101,6 +102,30 @@ TEST(SimLaser, PedestrianCircleIsSeen) {
   const LaserScan sc = laser.scan(0.0, [](double) { return Pose2{}; }, *w, {p});
   EXPECT_NEAR(sc.ranges[180], 4.75, 1e-5);
   EXPECT_LT(sc.intensities[180], 0.3f);
+}
+
+// The ground truth of whom the beams returned from (the collision monitor's unseen-contact diagnosis):
+// a pedestrian in the field, not one behind the laser nor one hidden behind another, each id once.
+TEST(SimLaser, ReportsThePedestriansItsBeamsReturnedFrom) {
+  WorldSpec s;
+  const auto w = makeWorld(s);
+  LaserConfig cfg;
+  cfg.vehicle_from_laser = Pose2{};
+  SimLaser laser(cfg, 1);
+  std::vector<Pedestrian> peds(3);
+  peds[0].id = 11;  // ahead: several beams
+  peds[0].position = Vec2(5.0, 0.0);
+  peds[1].id = 12;  // behind the 180-degree laser
+  peds[1].position = Vec2(-3.0, 0.5);
+  peds[2].id = 13;  // right behind 11, in its shadow
+  peds[2].position = Vec2(9.0, 0.0);
+  std::vector<int> hits{99};  // cleared first
+  laser.scan(0.0, [](double) { return Pose2{}; }, *w, peds, &hits);
+  EXPECT_EQ(hits, std::vector<int>{11});
+  peds[0].position = Vec2(5.0, 3.0);  // out of the way: 13 is seen too
+  laser.scan(0.14, [](double) { return Pose2{}; }, *w, peds, &hits);
+  std::sort(hits.begin(), hits.end());
+  EXPECT_EQ(hits, (std::vector<int>{11, 13}));
 }
 
 // The grid traversal must return exactly what testing every primitive returns.
