@@ -4,7 +4,8 @@
 // Scenario options (docs/simulator.md): --replay-walk S sets walk_in_s and walk_out_s of every replay
 // entry to S, --spawn-clearance M their spawn_clearance_m to M; --rear-laser adds a second laser on the
 // middle of the rear bumper facing back (271 beams over 270 deg, 20 m, every 0.1 s, sigma 1 cm) unless
-// the scenario has its own rear_laser; --duration S replaces the scenario's simulated time limit.
+// the scenario has its own rear_laser; --duration S replaces the scenario's simulated time limit;
+// --vehicle F runs the scenario with the vehicle file F instead of its own.
 // run prints the metrics object (scenario_runner.hpp); batch runs seeds S..S+N-1 (S = 1) and
 // summarises every numeric metric generically (mean, min, max, p50, and the seeds of min and max)
 // and every boolean metric as a rate (with the seeds where it was false). Nested objects are
@@ -22,6 +23,7 @@
 #include "server/cli/args.hpp"
 #include "server/cli/commands.hpp"
 #include "server/runtime/scenario_runner.hpp"
+#include "server/runtime/vehicle_config.hpp"
 
 namespace bisnav::cli {
 namespace {
@@ -82,7 +84,8 @@ int usage(const std::string& why) {
   std::fprintf(stderr, "bisnav sim: %s\nusage: bisnav sim run <scenario.yaml> [--seed N] [--realtime] [--log run.jsonl] [--json]\n"
                        "       bisnav sim batch <scenario.yaml> --seeds N [--seed0 S] [--json]\n"
                        "  options (both): [--replay-walk S (0..60 s)] [--spawn-clearance M (0..100 m)] [--rear-laser]\n"
-                       "                  [--duration S (0.1..1e6 s, the scenario's time limit)]\n", why.c_str());
+                       "                  [--duration S (0.1..1e6 s, the scenario's time limit)]\n"
+                       "                  [--vehicle <vehicle.yaml> (replaces the scenario's vehicle file)]\n", why.c_str());
   return 2;
 }
 
@@ -109,6 +112,21 @@ void applyScenarioOptions(const Args& args, ScenarioConfig* sc) {
     throw UsageError("the scenario has no replayed pedestrians for --replay-walk / --spawn-clearance");
 }
 
+// --vehicle: the scenario run with another vehicle file (its limits, body, steering coupling and laser
+// mount; a map_from mapping drive keeps its own). A file that does not load is named with the reason; the
+// scenario is left as it was.
+bool applyVehicleOption(const Args& args, ScenarioConfig* sc) {
+  if (!args.has("vehicle")) return true;
+  auto v = loadVehicleFile(args.str("vehicle"));
+  if (!v) {
+    std::fprintf(stderr, "bisnav sim: --vehicle: %s\n", v.error().toString().c_str());
+    return false;
+  }
+  sc->vehicle = std::move(*v);
+  sc->vehicle_file = args.str("vehicle");
+  return true;
+}
+
 }  // namespace
 
 int cmdSim(int argc, char** argv) {
@@ -119,7 +137,7 @@ int cmdSim(int argc, char** argv) {
     if (pos.size() != 2) return usage("expected one scenario file after '" + pos[0] + "'");
     const std::string& file = pos[1];
     if (pos[0] == "run") {
-      args.allowOnly({"seed", "realtime", "log", "json", "replay-walk", "spawn-clearance", "rear-laser", "duration"});
+      args.allowOnly({"seed", "realtime", "log", "json", "replay-walk", "spawn-clearance", "rear-laser", "duration", "vehicle"});
       RunOptions opt;
       if (args.has("seed")) {
         const long s = args.integer("seed", 1);
@@ -142,6 +160,7 @@ int cmdSim(int argc, char** argv) {
         std::fprintf(stderr, "bisnav sim: %s\n", sc.error().toString().c_str());
         return 1;
       }
+      if (!applyVehicleOption(args, &*sc)) return 1;
       applyScenarioOptions(args, &*sc);
       auto r = runScenario(*sc, opt);
       if (!r) {
@@ -152,7 +171,7 @@ int cmdSim(int argc, char** argv) {
       return 0;
     }
     if (pos[0] == "batch") {
-      args.allowOnly({"seeds", "seed0", "json", "replay-walk", "spawn-clearance", "rear-laser", "duration"});
+      args.allowOnly({"seeds", "seed0", "json", "replay-walk", "spawn-clearance", "rear-laser", "duration", "vehicle"});
       const long n = args.integer("seeds", 0);
       if (n < 1 || n > 100000) throw UsageError("--seeds N must be in [1, 100000]");
       const long s0 = args.integer("seed0", 1);
@@ -162,6 +181,7 @@ int cmdSim(int argc, char** argv) {
         std::fprintf(stderr, "bisnav sim: %s\n", sc.error().toString().c_str());
         return 1;
       }
+      if (!applyVehicleOption(args, &*sc)) return 1;
       applyScenarioOptions(args, &*sc);
       std::vector<std::pair<std::uint64_t, nlohmann::json>> runs;
       for (long k = 0; k < n; ++k) {

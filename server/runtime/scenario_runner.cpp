@@ -191,6 +191,7 @@ Result<nlohmann::json> runScenario(const ScenarioConfig& sc, const RunOptions& o
   const auto& col = simulation.collisions();
   nlohmann::json m;
   m["scenario"] = sc.name;
+  m["vehicle"] = sc.vehicle.name;
   m["seed"] = seed;
   m["sim_time_s"] = simulation.time();
   m["wall_time_s"] = wall;

@@ -4,7 +4,7 @@
 // real time), deterministic for a given seed, one JSON metrics object at the end and optionally a
 // JSON-lines log (one line per control tick, one per laser scan).
 //
-// Metrics (always present): sim_time_s, wall_time_s, realtime_factor, ticks, scans, distance_m,
+// Metrics (always present): scenario, vehicle (its name), sim_time_s, wall_time_s, realtime_factor, ticks, scans, distance_m,
 // collisions {static, static_at_fault, pedestrian, pedestrian_at_fault, pedestrian_while_moving,
 // pedestrian_at_fault_fresh, pedestrian_at_fault_within_stopping, pedestrian_at_fault_unseen (diagnoses: collision.hpp)}, min_clearance_m {pedestrian, static}
 // (null when nothing was in range), seed, end_reason ("driver_finished" | "time_limit" |

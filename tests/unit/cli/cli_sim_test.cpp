@@ -1,4 +1,4 @@
-// Runs the real `bisnav sim run` with the replay options (--replay-walk, --spawn-clearance), --rear-laser and --duration on a
+// Runs the real `bisnav sim run` with the replay options (--replay-walk, --spawn-clearance), --rear-laser, --duration and --vehicle on a
 // one-pedestrian scenario written here, and their bad values (exit 2, one line naming the option).
 #include <gtest/gtest.h>
 
@@ -63,6 +63,28 @@ TEST(CliSim, DurationReplacesTheScenariosTimeLimit) {
   const CliRun bad = runCli("sim batch " + scenario() + " --seeds 1 --duration 0");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("--duration must be in [0.1, 1e6] s"), std::string::npos) << bad.out;
+}
+
+// --vehicle runs the same scenario with another vehicle file: gen_cycab_long's front bumper is 0.4 m
+// farther ahead of R (L 1.6 m + 0.35 m against 1.2 + 0.35), so the pedestrian who appears ahead of it is
+// 0.4 m nearer its footprint. A file that does not load is named, exit 1.
+TEST(CliSim, VehicleReplacesTheScenariosVehicleFile) {
+  auto run = [&](const std::string& extra) {
+    const CliRun r = runCli("sim run " + scenario() + " --json" + extra);
+    EXPECT_EQ(r.code, 0) << r.out;
+    return r.code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+  };
+  const auto own = run("");
+  const auto longer = run(" --vehicle config/vehicle/gen_cycab_long.yaml");
+  ASSERT_FALSE(own.empty() || longer.empty());
+  EXPECT_EQ(own["vehicle"], "cycab");
+  EXPECT_EQ(longer["vehicle"], "gen_cycab_long");
+  EXPECT_NEAR(own["min_clearance_m"]["pedestrian"].get<double>() - longer["min_clearance_m"]["pedestrian"].get<double>(),
+              0.4, 0.05);
+  const CliRun missing = runCli("sim batch " + scenario() + " --seeds 1 --vehicle config/vehicle/no_such_car.yaml");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.out.find("--vehicle"), std::string::npos) << missing.out;
+  EXPECT_NE(missing.out.find("no_such_car.yaml"), std::string::npos) << missing.out;
 }
 
 TEST(CliSim, BadReplayOptionsNameTheOption) {
