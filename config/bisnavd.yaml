@@ -32,6 +32,7 @@ bisnavd:
     scenario: scenarios/carpark_mapping_drive.yaml   # vehicle geometry + limits; for sim also world, start pose, sensors
     can: {interface: can0, wheels_timeout_s: 0.1, status_timeout_s: 0.5}   # or fd: N (an inherited socket, tests)
     sick: {host: 192.168.0.1, port: 2111, scan_timeout_s: 0.5}
+    # sick_rear: {host: 192.168.0.2, port: 2111, mount: {x: -0.35, y: 0, yaw_deg: 180}}   # optional second scanner behind the car (laser: sick)
   maps:
     directory: ../var/bisnavd/maps
   planner:

@@ -27,38 +27,54 @@ class UptimeClock final : public Clock {
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
 };
 
-// The SICK laser behind either vehicle: newest-scan tracking and the freshness rule.
+// A SICK laser behind either vehicle: newest-scan tracking and the freshness rule. `name` is "" for the
+// front scanner and "rear" for backend.sick_rear (stale messages and metric names say which).
 class SickInput {
  public:
-  SickInput(const ServerConfig& cfg, const Pose2& vehicle_from_laser, const Clock& clock) : timeout_s_(cfg.laser_timeout_s) {
+  SickInput(const std::string& host, int port, double timeout_s, const Pose2& vehicle_from_laser, const Clock& clock,
+            std::string name = "")
+      : timeout_s_(timeout_s), name_(std::move(name)) {
     laser::SickLaserOptions o;
-    o.host = cfg.sick_host;
-    o.port = cfg.sick_port;
+    o.host = host;
+    o.port = port;
     o.vehicle_from_laser = vehicle_from_laser;
-    o.silence_timeout_s = std::max(0.5, cfg.laser_timeout_s);
+    o.silence_timeout_s = std::max(0.5, timeout_s);
     laser_ = std::make_unique<laser::SickLaser>(o, clock);
+  }
+  // The front scanner (backend.sick) and the optional rear one (backend.sick_rear) of a configuration.
+  static std::unique_ptr<SickInput> front(const ServerConfig& cfg, const Pose2& vehicle_from_laser, const Clock& clock) {
+    return std::make_unique<SickInput>(cfg.sick_host, cfg.sick_port, cfg.laser_timeout_s, vehicle_from_laser, clock);
+  }
+  static std::unique_ptr<SickInput> rear(const ServerConfig& cfg, const Clock& clock) {
+    if (!cfg.sick_rear) return nullptr;
+    return std::make_unique<SickInput>(cfg.sick_rear_host, cfg.sick_rear_port, cfg.laser_timeout_s,
+                                       Pose2{cfg.sick_rear_mount_x, cfg.sick_rear_mount_y, cfg.sick_rear_mount_yaw}, clock,
+                                       "rear");
   }
   // Returns the new scan since the previous call (or null) and updates `stale` ("" when fresh).
   std::shared_ptr<const LaserScan> sense(double now, std::string& stale) {
     latest_ = laser_->latestScan();
     std::shared_ptr<const LaserScan> fresh;
     if (latest_ && latest_->stamp > last_stamp_) fresh = latest_, last_stamp_ = latest_->stamp;
+    const std::string which = name_.empty() ? "" : name_ + " ";
     if (!latest_) {
-      stale = "no laser scan from the SICK scanner yet (" + laser_->lastError() + ")";
+      stale = "no " + which + "laser scan from the SICK scanner yet (" + laser_->lastError() + ")";
     } else if (now - latest_->stamp > timeout_s_) {
-      stale = "no laser scan for " + ms(now - latest_->stamp) + " (limit " + ms(timeout_s_) + ")";
+      stale = "no " + which + "laser scan for " + ms(now - latest_->stamp) + " (limit " + ms(timeout_s_) + ")";
     }
     return fresh;
   }
   const std::shared_ptr<const LaserScan>& latest() const { return latest_; }
   void metrics(std::ostream& o) const {
-    o << "# TYPE bisnav_laser_scans_total counter\nbisnav_laser_scans_total " << laser_->scans() << "\n";
-    o << "# TYPE bisnav_laser_parse_errors_total counter\nbisnav_laser_parse_errors_total " << laser_->parseErrors() << "\n";
-    o << "# TYPE bisnav_laser_connected gauge\nbisnav_laser_connected " << (laser_->connected() ? 1 : 0) << "\n";
+    const std::string p = name_.empty() ? "bisnav_laser_" : "bisnav_" + name_ + "_laser_";
+    o << "# TYPE " << p << "scans_total counter\n" << p << "scans_total " << laser_->scans() << "\n";
+    o << "# TYPE " << p << "parse_errors_total counter\n" << p << "parse_errors_total " << laser_->parseErrors() << "\n";
+    o << "# TYPE " << p << "connected gauge\n" << p << "connected " << (laser_->connected() ? 1 : 0) << "\n";
   }
 
  private:
   double timeout_s_;
+  std::string name_;
   std::unique_ptr<laser::SickLaser> laser_;
   std::shared_ptr<const LaserScan> latest_;
   double last_stamp_ = -1e300;
@@ -71,7 +87,8 @@ class SimBackend final : public ControlBackend {
       : sim_(std::make_unique<sim::Simulation>(std::move(world), model, sc.sim)) {
     // The scenario's pedestrians (replays, social crowds, scripted ones; checked by makeControlBackend).
     (void)addScenarioPedestrians(sc, sim_->world(), sc.sim.seed, sim_.get());
-    if (cfg.laser == "sick") sick_ = std::make_unique<SickInput>(cfg, sc.vehicle.vehicle_from_laser, clock);
+    if (cfg.laser == "sick") sick_ = SickInput::front(cfg, sc.vehicle.vehicle_from_laser, clock);
+    rear_ = SickInput::rear(cfg, clock);
   }
   std::string name() const override { return sick_ ? "sim+sick" : "sim"; }
   void sense() override {
@@ -82,8 +99,14 @@ class SimBackend final : public ControlBackend {
       const auto& s = sim_->newScans();
       new_scan_ = s.empty() ? nullptr : s.back();
     }
-    const auto& r = sim_->newRearScans();
-    new_rear_scan_ = r.empty() ? nullptr : r.back();
+    if (rear_) {
+      std::string rear_stale;
+      new_rear_scan_ = rear_->sense(sim_->time(), rear_stale);
+      if (stale_.empty()) stale_ = std::move(rear_stale);
+    } else {
+      const auto& r = sim_->newRearScans();
+      new_rear_scan_ = r.empty() ? nullptr : r.back();
+    }
   }
   double time() const override { return sim_->time(); }
   const OdometrySample& odometry() const override { return sim_->odometry(); }
@@ -102,11 +125,12 @@ class SimBackend final : public ControlBackend {
   }
   void metrics(std::ostream& o) const override {
     if (sick_) sick_->metrics(o);
+    if (rear_) rear_->metrics(o);
   }
 
  private:
   std::unique_ptr<sim::Simulation> sim_;
-  std::unique_ptr<SickInput> sick_;
+  std::unique_ptr<SickInput> sick_, rear_;
   std::shared_ptr<const LaserScan> new_scan_, new_rear_scan_;
   std::string stale_;
 };
@@ -121,7 +145,8 @@ class CanBackend final : public ControlBackend {
     o.v_abs_max = std::max(sc.vehicle.limits.v_max, sc.vehicle.limits.v_reverse_max);
     o.phi_abs_max = sc.vehicle.limits.phi_max;
     vehicle_ = std::make_unique<can::CanVehicle>(std::move(bus), clock_, o);
-    sick_ = std::make_unique<SickInput>(cfg, sc.vehicle.vehicle_from_laser, clock_);
+    sick_ = SickInput::front(cfg, sc.vehicle.vehicle_from_laser, clock_);
+    rear_ = SickInput::rear(cfg, clock_);
   }
   std::string name() const override { return "can+sick"; }
   void sense() override {
@@ -140,6 +165,11 @@ class CanBackend final : public ControlBackend {
     std::string laser_stale;
     new_scan_ = sick_->sense(now_, laser_stale);
     if (stale_.empty()) stale_ = std::move(laser_stale);
+    if (rear_) {
+      std::string rear_stale;
+      new_rear_scan_ = rear_->sense(now_, rear_stale);
+      if (stale_.empty()) stale_ = std::move(rear_stale);
+    }
     if (stale_.empty() && send_failed_) stale_ = "CAN transmit queue full: the last command was not sent";
   }
   double time() const override { return now_; }
@@ -147,6 +177,7 @@ class CanBackend final : public ControlBackend {
   const OdometryPose& odometryPose() const override { return pose_; }
   std::shared_ptr<const LaserScan> newScan() const override { return new_scan_; }
   std::shared_ptr<const LaserScan> latestScan() const override { return sick_->latest(); }
+  std::shared_ptr<const LaserScan> newRearScan() const override { return new_rear_scan_; }
   double speed() const override { return v_front_; }
   double phiFront() const override { return odo_.phi; }
   double phiRear() const override { return phi_rear_; }
@@ -159,6 +190,7 @@ class CanBackend final : public ControlBackend {
     o << "# TYPE bisnav_can_rejected_frames_total counter\nbisnav_can_rejected_frames_total " << vehicle_->rejectedFrames() << "\n";
     o << "# TYPE bisnav_can_queue_full_total counter\nbisnav_can_queue_full_total " << vehicle_->queueFullDrops() << "\n";
     sick_->metrics(o);
+    if (rear_) rear_->metrics(o);
   }
 
  private:
@@ -189,13 +221,13 @@ class CanBackend final : public ControlBackend {
   double wheels_timeout_, status_timeout_;
   UptimeClock clock_;
   std::unique_ptr<can::CanVehicle> vehicle_;
-  std::unique_ptr<SickInput> sick_;
+  std::unique_ptr<SickInput> sick_, rear_;
   double now_ = 0.0;
   bool have_ = false, send_failed_ = false;
   OdometrySample odo_;
   OdometryPose pose_;
   double phi_rear_ = 0.0, v_front_ = 0.0;
-  std::shared_ptr<const LaserScan> new_scan_;
+  std::shared_ptr<const LaserScan> new_scan_, new_rear_scan_;
   std::string stale_;
 };
 

@@ -44,8 +44,10 @@ class ControlBackend {
   virtual const OdometryPose& odometryPose() const = 0;
   virtual std::shared_ptr<const LaserScan> newScan() const = 0;     // completed since the previous sense(), or null
   virtual std::shared_ptr<const LaserScan> latestScan() const = 0;  // newest, may be old, or null
-  // A second laser's scan completed since the previous sense(), or null (the sim backend with a scenario
-  // rear_laser; the SICK backends have one laser). Optional input: never stale, it only adds sightings.
+  // A second laser's scan completed since the previous sense(), or null: a configured rear SICK scanner
+  // (backend.sick_rear, either vehicle; once configured, its silence is a stale input like the front
+  // scanner's), else the sim backend's scenario rear_laser (simulated: never stale). It adds sightings
+  // behind the car (MissionRunner::observeAuxScan).
   virtual std::shared_ptr<const LaserScan> newRearScan() const { return nullptr; }
   virtual double speed() const = 0;     // m/s, signed speed of F (sim: true; can: from the wheels)
   virtual double phiFront() const = 0;  // rad, measured

@@ -67,7 +67,7 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.crowd_reverse_speed = k->number("crowd_reverse_speed", c.crowd_reverse_speed, 0.0, 2.0);
     }
     const YamlView be = b.child("backend");
-    be.rejectUnknown({"type", "vehicle", "laser", "scenario", "can", "sick"});
+    be.rejectUnknown({"type", "vehicle", "laser", "scenario", "can", "sick", "sick_rear"});
     if (be.has("type") && (be.has("vehicle") || be.has("laser"))) {
       be.fail("type", "give either the legacy type: sim or vehicle/laser, not both");
     }
@@ -96,6 +96,22 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       c.laser_timeout_s = k->number("scan_timeout_s", c.laser_timeout_s, 0.05, 5.0);
     } else if (c.laser == "sick") {
       be.fail("sick", "laser: sick needs a sick: {host, port} block");
+    }
+    if (auto k = be.optional("sick_rear")) {
+      if (c.laser != "sick")
+        k->fail("host", "sick_rear needs laser: sick (the simulated car's second laser is the scenario's rear_laser)");
+      k->rejectUnknown({"host", "port", "mount"});
+      c.sick_rear = true;
+      c.sick_rear_host = k->string("host");
+      if (c.sick_rear_host.empty()) k->fail("host", "must not be empty");
+      c.sick_rear_port = k->integer("port", c.sick_rear_port, 1, 65535);
+      if (c.sick_rear_host == c.sick_host && c.sick_rear_port == c.sick_port)
+        k->fail("port", "is the front scanner's host and port: give the rear scanner's own");
+      const YamlView m = k->child("mount");
+      m.rejectUnknown({"x", "y", "yaw_deg"});
+      c.sick_rear_mount_x = m.number("x", -20.0, 20.0);
+      c.sick_rear_mount_y = m.number("y", -20.0, 20.0);
+      c.sick_rear_mount_yaw = m.number("yaw_deg", -360.0, 360.0) * 3.14159265358979323846 / 180.0;
     }
     if (auto m = b.optional("maps")) {
       m->rejectUnknown({"directory"});

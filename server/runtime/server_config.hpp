@@ -10,7 +10,8 @@
 //     control: {period_s: 0.05, teleop_deadman_s: 0.2, realtime_priority: 10}   # SCHED_FIFO, 0 = off
 //     backend: {vehicle: sim|can, laser: sim|sick, scenario: scenarios/carpark_mapping_drive.yaml,
 //               can: {interface: can0 | fd: N, wheels_timeout_s: 0.1, status_timeout_s: 0.5},
-//               sick: {host: 192.168.0.1, port: 2111, scan_timeout_s: 0.5}}
+//               sick: {host: 192.168.0.1, port: 2111, scan_timeout_s: 0.5},
+//               sick_rear: {host: 192.168.0.2, port: 2111, mount: {x: -0.35, y: 0, yaw_deg: 180}}}   # optional
 //               (laser sim needs vehicle sim; the legacy `type: sim` means vehicle + laser sim)
 //     maps:    {directory: ../var/maps}
 //     planner: {budget_s: 2.0, nice: 10,
@@ -67,6 +68,13 @@ struct ServerConfig {
   std::string sick_host = "192.168.0.1";
   int sick_port = 2111;
   double laser_timeout_s = 0.5;
+  // backend.sick_rear: a second SICK scanner watching behind the car (laser: sick only); its scans reach the
+  // mission runner as the aux scan (MissionRunner::observeAuxScan: rear tracks, no blind-reverse cap), and a
+  // configured one that falls silent is a stale input like the front one.
+  bool sick_rear = false;
+  std::string sick_rear_host;
+  int sick_rear_port = 2111;
+  double sick_rear_mount_x = 0.0, sick_rear_mount_y = 0.0, sick_rear_mount_yaw = 0.0;  // m, m, rad: the R frame of the car
   std::string scenario_file;
   std::string maps_dir;
   double planner_budget_s = 2.0;

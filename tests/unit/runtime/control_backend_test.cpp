@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <thread>
 
 #include "drivers/can/vehicle_can.hpp"
@@ -102,6 +103,49 @@ TEST(ControlBackend, CanOdometryCommandsAndStaleness) {
     be.sense();
   }
   EXPECT_NE(be.staleReason().find("no laser scan for"), std::string::npos) << be.staleReason();
+}
+
+// backend.sick_rear: a second emulated scanner. Its scans come out as the rear scans, stamped with its
+// mount; its metrics are named apart; once it falls silent the inputs are stale and the message says which
+// laser (the front one keeps scanning).
+TEST(ControlBackend, ARearSickScannerFeedsTheRearScansAndItsSilenceIsStale) {
+  Fixture fx;
+  auto rear = std::make_unique<laser::SickEmulator>([&fx](unsigned c) { return laser::formatScanTelegram(fx.telegram_scan, c); }, 0.03);
+  fx.cfg.sick_rear = true;
+  fx.cfg.sick_rear_host = "127.0.0.1";
+  fx.cfg.sick_rear_port = rear->port();
+  fx.cfg.sick_rear_mount_x = -0.35;
+  fx.cfg.sick_rear_mount_yaw = M_PI;
+  auto b = makeControlBackend(fx.cfg, fx.sc, fx.model, nullptr, fx.clock);
+  ASSERT_TRUE(b.ok()) << b.error().toString();
+  ControlBackend& be = **b;
+  int rear_scans = 0;
+  for (int i = 0; i < 30; ++i) {
+    fx.feed(0.0, 0.0, static_cast<std::uint8_t>(i));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    be.sense();
+    if (const auto r = be.newRearScan()) {
+      ++rear_scans;
+      EXPECT_NEAR(r->vehicle_from_laser.x, -0.35, 1e-12);
+      EXPECT_NEAR(r->vehicle_from_laser.theta, M_PI, 1e-12);
+    }
+  }
+  EXPECT_GT(rear_scans, 5);
+  EXPECT_EQ(be.staleReason(), "");
+  std::ostringstream m;
+  be.metrics(m);
+  EXPECT_NE(m.str().find("bisnav_rear_laser_scans_total "), std::string::npos) << m.str();
+  EXPECT_NE(m.str().find("bisnav_laser_scans_total "), std::string::npos) << m.str();
+  rear.reset();
+  int front_scans = 0;
+  for (int i = 0; i < 40; ++i) {
+    fx.feed(0.0, 0.0, static_cast<std::uint8_t>(i));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    be.sense();
+    if (i >= 20 && be.newScan()) ++front_scans;
+  }
+  EXPECT_NE(be.staleReason().find("no rear laser scan for"), std::string::npos) << be.staleReason();
+  EXPECT_GT(front_scans, 5);  // not the front scanner: it is still delivering
 }
 
 TEST(ControlBackend, EStopFromTheDriveIsAStaleInput) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -41,6 +42,29 @@ TEST(ServerConfig, CanAndSickBackend) {
   EXPECT_EQ(c->sick_host, "10.0.0.2");
   EXPECT_EQ(c->sick_port, 2112);
   EXPECT_DOUBLE_EQ(c->laser_timeout_s, 0.3);
+}
+
+TEST(ServerConfig, ARearSickScanner) {
+  const std::string base = "bisnavd:\n  backend:\n    vehicle: can\n    laser: sick\n" + kScenario +
+                           "    can: {interface: can1}\n    sick: {host: 10.0.0.2}\n";
+  auto c = load(base + "    sick_rear: {host: 10.0.0.3, port: 2113, mount: {x: -0.35, y: 0.1, yaw_deg: 180}}\n");
+  ASSERT_TRUE(c.ok()) << c.error().toString();
+  EXPECT_TRUE(c->sick_rear);
+  EXPECT_EQ(c->sick_rear_host, "10.0.0.3");
+  EXPECT_EQ(c->sick_rear_port, 2113);
+  EXPECT_DOUBLE_EQ(c->sick_rear_mount_x, -0.35);
+  EXPECT_DOUBLE_EQ(c->sick_rear_mount_y, 0.1);
+  EXPECT_NEAR(c->sick_rear_mount_yaw, M_PI, 1e-12);
+  EXPECT_FALSE(load(base)->sick_rear);
+  const auto err = [](const Result<ServerConfig>& r) { return r.ok() ? std::string("accepted") : r.error().message; };
+  EXPECT_NE(err(load(base + "    sick_rear: {host: 10.0.0.3}\n")).find("bisnavd.backend.sick_rear.mount"), std::string::npos);
+  EXPECT_NE(err(load(base + "    sick_rear: {host: 10.0.0.2, mount: {x: -0.35, y: 0, yaw_deg: 180}}\n")).find("front scanner"),
+            std::string::npos);
+  EXPECT_NE(err(load(base + "    sick_rear: {host: 10.0.0.3, mount: {x: -35, y: 0, yaw_deg: 180}}\n")).find("bisnavd.backend.sick_rear.mount.x"),
+            std::string::npos);
+  EXPECT_NE(err(load("bisnavd:\n  backend:\n" + kScenario + "    sick_rear: {host: a, mount: {x: 0, y: 0, yaw_deg: 0}}\n"))
+                .find("sick_rear needs laser: sick"),
+            std::string::npos);
 }
 
 TEST(ServerConfig, BadBackendsNameTheKey) {
