@@ -33,7 +33,9 @@ class SickInput {
  public:
   SickInput(const std::string& host, int port, double timeout_s, const Pose2& vehicle_from_laser, const Clock& clock,
             std::string name = "")
-      : timeout_s_(timeout_s), name_(std::move(name)) {
+      : timeout_s_(timeout_s),
+        scan_what_(name.empty() ? "laser scan" : name + " laser scan"),
+        metric_prefix_(name.empty() ? "bisnav_laser_" : "bisnav_" + name + "_laser_") {
     laser::SickLaserOptions o;
     o.host = host;
     o.port = port;
@@ -56,17 +58,16 @@ class SickInput {
     latest_ = laser_->latestScan();
     std::shared_ptr<const LaserScan> fresh;
     if (latest_ && latest_->stamp > last_stamp_) fresh = latest_, last_stamp_ = latest_->stamp;
-    const std::string which = name_.empty() ? "" : name_ + " ";
     if (!latest_) {
-      stale = "no " + which + "laser scan from the SICK scanner yet (" + laser_->lastError() + ")";
+      stale = "no " + scan_what_ + " from the SICK scanner yet (" + laser_->lastError() + ")";
     } else if (now - latest_->stamp > timeout_s_) {
-      stale = "no " + which + "laser scan for " + ms(now - latest_->stamp) + " (limit " + ms(timeout_s_) + ")";
+      stale = "no " + scan_what_ + " for " + ms(now - latest_->stamp) + " (limit " + ms(timeout_s_) + ")";
     }
     return fresh;
   }
   const std::shared_ptr<const LaserScan>& latest() const { return latest_; }
   void metrics(std::ostream& o) const {
-    const std::string p = name_.empty() ? "bisnav_laser_" : "bisnav_" + name_ + "_laser_";
+    const std::string& p = metric_prefix_;
     o << "# TYPE " << p << "scans_total counter\n" << p << "scans_total " << laser_->scans() << "\n";
     o << "# TYPE " << p << "parse_errors_total counter\n" << p << "parse_errors_total " << laser_->parseErrors() << "\n";
     o << "# TYPE " << p << "connected gauge\n" << p << "connected " << (laser_->connected() ? 1 : 0) << "\n";
@@ -74,7 +75,9 @@ class SickInput {
 
  private:
   double timeout_s_;
-  std::string name_;
+  std::string scan_what_;      // "laser scan" | "rear laser scan" (stale messages)
+  std::string metric_prefix_;  // "bisnav_laser_" | "bisnav_rear_laser_"
+
   std::unique_ptr<laser::SickLaser> laser_;
   std::shared_ptr<const LaserScan> latest_;
   double last_stamp_ = -1e300;

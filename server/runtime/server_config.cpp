@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "navigation/core/angle.hpp"
 #include "server/runtime/yaml_view.hpp"
 
 namespace bisnav {
@@ -111,7 +112,7 @@ Result<ServerConfig> loadServerConfig(const std::string& path) {
       m.rejectUnknown({"x", "y", "yaw_deg"});
       c.sick_rear_mount_x = m.number("x", -20.0, 20.0);
       c.sick_rear_mount_y = m.number("y", -20.0, 20.0);
-      c.sick_rear_mount_yaw = m.number("yaw_deg", -360.0, 360.0) * 3.14159265358979323846 / 180.0;
+      c.sick_rear_mount_yaw = rad(m.number("yaw_deg", -360.0, 360.0));
     }
     if (auto m = b.optional("maps")) {
       m->rejectUnknown({"directory"});
